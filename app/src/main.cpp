@@ -1,0 +1,216 @@
+/// The `exitance` command line (SPEC.md "Commands"). The only place that maps exceptions to
+/// exit codes: 0 success, 2 bad input or usage, 3 max_shots reached, 1 anything else.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
+#include "pipeline.h"
+
+namespace {
+
+using namespace exitance;
+
+constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kNotConverged = 3;
+
+struct CommonArgs {
+    std::string case_path;
+    std::vector<std::string> sets;
+    std::string backend, quality;
+    bool quiet = false;
+    int threads = 0;
+};
+
+app::RunOptions run_options(const CommonArgs& a) {
+    app::RunOptions o;
+    if (!a.quality.empty()) o.overrides.push_back({"solver.quality", a.quality});
+    if (!a.backend.empty()) o.overrides.push_back({"solver.backend", a.backend});
+    for (const std::string& s : a.sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0) {
+            throw scene::InputError({"--set", 1, 1},
+                                    fmt::format("'{}' is not KEY=VALUE", s));
+        }
+        o.overrides.push_back({s.substr(0, eq), s.substr(eq + 1)});
+    }
+    o.progress = !a.quiet && ::isatty(STDERR_FILENO);
+    return o;
+}
+
+void print_warnings(const app::Prepared& p) {
+    for (const auto& w : p.mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
+    const app::RunOptions o = run_options(a);
+    app::Prepared p = app::prepare(a.case_path, o);
+    print_warnings(p);
+    report::RunInfo info;
+    const solver::Solution s = app::run(p, o, info);
+    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / p.c.name
+                                                      : std::filesystem::path(out_arg);
+    report::write_outputs(out, p.c, p.mesh, p.plan, s, info);
+    std::fputs(report::format_summary(p.c, p.mesh, p.plan, s, info).c_str(), stdout);
+    std::printf("report    %s/\n", out.string().c_str());
+    if (!s.converged) {
+        std::fprintf(stderr,
+                     "exitance: stopped at max_shots = %lld before converge = %g was reached "
+                     "(unshot %.3g %% of emitted); results written\n",
+                     static_cast<long long>(p.c.solver.max_shots), p.c.solver.converge,
+                     100.0 * s.unshot_fraction);
+        return kNotConverged;
+    }
+    return kOk;
+}
+
+int cmd_check(const CommonArgs& a) {
+    const app::RunOptions o = run_options(a);
+    const app::Prepared p = app::prepare(a.case_path, o);
+    print_warnings(p);
+    const scene::SolverSettings& s = p.c.solver;
+    std::printf("case      '%s' (%s): input is valid\n", p.c.name.c_str(), a.case_path.c_str());
+    std::printf("quality   %s\n", scene::to_string(s.quality));
+    for (scene::Quality q : {scene::Quality::draft, scene::Quality::normal, scene::Quality::high}) {
+        const scene::SolverSettings ps = scene::preset(q);
+        std::printf("  preset %-7s texel_size_m %-6g patch_size_m %-5g converge %-7g "
+                    "shooter_samples %d\n",
+                    scene::to_string(q), ps.texel_size_m, ps.patch_size_m, ps.converge,
+                    ps.shooter_samples);
+    }
+    std::printf("  in use         texel_size_m %-6g patch_size_m %-5g converge %-7g "
+                "shooter_samples %d max_shots %lld backend %s\n",
+                s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples,
+                static_cast<long long>(s.max_shots), s.backend.c_str());
+    auto effect = [](const char* n, const solver::EffectDecision& d) {
+        std::printf("  %-16s %-4s %s\n", n, d.on ? "on" : "off", d.why.c_str());
+    };
+    std::printf("effects\n");
+    effect("direct", p.plan.direct);
+    effect("shadows", p.plan.shadows);
+    effect("interreflection", p.plan.interreflection);
+    effect("thermal", p.plan.thermal);
+    std::printf("mesh      %zu surfaces, %zu regions, %zu patches, %zu texels, %.6g m2\n",
+                p.mesh.surface_names.size(), p.mesh.regions.size(), p.mesh.patches.size(),
+                p.mesh.texels.size(), p.mesh.total_area_m2);
+    for (const auto& g : p.grids) {
+        std::printf("grid      %s: %zu points at %.3g m\n", g.name.c_str(), g.points.size(),
+                    g.spacing_m);
+    }
+    std::printf("luminaires %zu, sensors %zu, expectations %zu\n",
+                p.c.luminaire_instances().size(), p.c.sensors.size(), p.c.expects.size());
+    return kOk;
+}
+
+int cmd_validate(const std::vector<std::string>& cases, const CommonArgs& a) {
+    int failed = 0, total = 0;
+    std::printf("%-28s %-52s %12s %12s %10s %s\n", "case", "check", "expected", "got", "error",
+                "result");
+    for (const std::string& path : cases) {
+        CommonArgs ca = a;
+        ca.case_path = path;
+        const app::RunOptions o = run_options(ca);
+        app::Prepared p = app::prepare(path, o);
+        if (p.c.expects.empty()) {
+            std::printf("%-28s (no [[expect]] entries)\n", p.c.name.c_str());
+            continue;
+        }
+        report::RunInfo info;
+        const solver::Solution s = app::run(p, o, info);
+        for (const app::CheckResult& r : app::check_expectations(p, s)) {
+            ++total;
+            failed += r.pass ? 0 : 1;
+            std::printf("%-28s %-52s %12.6g %12.6g %10.3g %s\n", p.c.name.c_str(),
+                        r.what.c_str(), r.expected, r.got, r.error, r.pass ? "pass" : "FAIL");
+        }
+        std::printf("%-28s %lld shots, balance error %.2g, %.2f s\n", p.c.name.c_str(), s.shots,
+                    s.energy.balance_error(), info.timing.total);
+        std::fflush(stdout);
+    }
+    std::printf("validate: %d passed, %d failed\n", total - failed, failed);
+    return failed == 0 ? kOk : kFailure;
+}
+
+int cmd_info() {
+    std::printf("exitance %s\n", app::kVersion);
+    std::printf("backends\n");
+    std::printf("  cpu   available: double-precision reference, Embree %d.%d.%d, %d threads\n",
+                RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH,
+                tbb::this_task_arena::max_concurrency());
+    std::printf("  gl    not part of this build (OpenGL 4.5 through EGL: a later version)\n");
+    std::printf("  auto  -> cpu\n");
+    return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App cli{"exitance: radiosity lighting simulator (progressive-refinement shooting)"};
+    cli.require_subcommand(1);
+    cli.set_version_flag("--version", app::kVersion);
+    CommonArgs a;
+    std::string out;
+    std::vector<std::string> cases;
+
+    auto add_common = [&](CLI::App* sub, bool with_backend) {
+        sub->add_option("--set", a.sets, "override a case key: --set solver.texel_size_m=0.02");
+        sub->add_option("--quality", a.quality, "draft | normal | high")
+            ->check(CLI::IsMember({"draft", "normal", "high"}));
+        if (with_backend) {
+            sub->add_option("--backend", a.backend, "auto | gl | cpu")
+                ->check(CLI::IsMember({"auto", "gl", "cpu"}));
+        }
+        sub->add_flag("--quiet", a.quiet, "no progress on stderr");
+        sub->add_option("--threads", a.threads, "worker threads (default: all cores)")
+            ->check(CLI::PositiveNumber);
+    };
+    CLI::App* solve = cli.add_subcommand("solve", "solve a case and write its report");
+    solve->add_option("case", a.case_path, "case file (TOML)")->required();
+    solve->add_option("--out", out, "output folder (default out/<case name>)");
+    add_common(solve, true);
+    CLI::App* check = cli.add_subcommand("check", "validate input, print the effect plan and mesh size");
+    check->add_option("case", a.case_path, "case file (TOML)")->required();
+    add_common(check, false);
+    CLI::App* validate = cli.add_subcommand("validate", "run cases with [[expect]] and print pass/fail");
+    validate->add_option("cases", cases, "case files")->required();
+    add_common(validate, true);
+    CLI::App* info = cli.add_subcommand("info", "version and backends");
+
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return cli.exit(e);
+    } catch (const CLI::ParseError& e) {
+        cli.exit(e);
+        return kBadInput;
+    }
+
+    std::unique_ptr<tbb::global_control> threads;
+    if (a.threads > 0) {
+        threads = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
+    }
+    try {
+        if (*solve) return cmd_solve(a, out);
+        if (*check) return cmd_check(a);
+        if (*validate) return cmd_validate(cases, a);
+        if (*info) return cmd_info();
+    } catch (const scene::InputError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return kBadInput;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "exitance: error: %s\n", e.what());
+        return kFailure;
+    }
+    return kFailure;
+}

@@ -1,0 +1,177 @@
+#include "pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+namespace exitance::app {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A progress line with an ETA from the geometric decay of unshot flux.
+class ProgressLine {
+public:
+    explicit ProgressLine(double target) : target_(target), t0_(std::chrono::steady_clock::now()) {}
+    ~ProgressLine() {
+        if (shown_) std::fputs("\r\033[K", stderr);
+    }
+    ProgressLine(const ProgressLine&) = delete;
+    ProgressLine& operator=(const ProgressLine&) = delete;
+
+    bool update(long long shots, double unshot) {
+        const double t = seconds_since(t0_);
+        if (t - last_ < 0.2) return true;
+        last_ = t;
+        if (first_unshot_ <= 0.0) first_unshot_ = unshot;
+        std::string eta = "?";
+        if (unshot > 0.0 && unshot < first_unshot_ && target_ > 0.0) {
+            const double rate = std::log(first_unshot_ / unshot) / t;  // e-folds per second
+            eta = fmt::format("{:.0f} s", std::max(0.0, std::log(unshot / target_) / rate));
+        }
+        const double done = target_ > 0.0 && unshot > 0.0 && first_unshot_ > target_
+                                ? std::clamp(std::log(first_unshot_ / unshot) /
+                                                 std::log(first_unshot_ / target_), 0.0, 1.0)
+                                : 0.0;
+        const int width = 30, filled = static_cast<int>(done * width);
+        std::fprintf(stderr, "\r\033[K[%s%s] %lld shots, unshot %.3g %%, ETA %s",
+                     std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                     std::string(static_cast<std::size_t>(width - filled), '.').c_str(), shots,
+                     100.0 * unshot, eta.c_str());
+        std::fflush(stderr);
+        shown_ = true;
+        return true;
+    }
+
+private:
+    double target_;
+    std::chrono::steady_clock::time_point t0_;
+    double last_ = -1.0, first_unshot_ = 0.0;
+    bool shown_ = false;
+};
+
+bool within(double got, double expected, double rel_tol, double abs_tol, double& tol) {
+    tol = std::max(abs_tol, rel_tol * std::abs(expected));
+    return std::isfinite(got) && std::abs(got - expected) <= tol;
+}
+
+}  // namespace
+
+Prepared prepare(const std::string& path, const RunOptions& options) {
+    Prepared p;
+    auto t0 = std::chrono::steady_clock::now();
+    p.c = scene::load_case(path, options.overrides);
+    p.timing.load = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    mesh::MeshSettings ms;
+    ms.texel_size_m = p.c.solver.texel_size_m;
+    ms.patch_size_m = p.c.solver.patch_size_m;
+    p.mesh = mesh::build_scene_mesh(p.c, ms);
+    p.grids = mesh::build_grids(p.c, p.mesh);
+    p.timing.mesh = seconds_since(t0);
+    p.plan = solver::plan_effects(p.c, p.mesh);
+    return p;
+}
+
+std::unique_ptr<solver::ShootingBackend> make_backend(const std::string& backend,
+                                                      std::string& note) {
+    if (backend == "gl") {
+        throw BackendError("--backend gl: the OpenGL backend is not part of this build yet; "
+                           "use --backend cpu");
+    }
+    note = backend == "auto" ? "auto: cpu (no GL backend in this build)" : "";
+    return solver::make_cpu_backend();
+}
+
+solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& info) {
+    std::string note;
+    auto backend = make_backend(p.c.solver.backend, note);
+    info.version = kVersion;
+    info.backend = backend->name();
+    info.quality = scene::to_string(p.c.solver.quality);
+    solver::SolveOptions so;
+    so.converge = p.c.solver.converge;
+    so.max_shots = p.c.solver.max_shots;
+    so.backend.shooter_samples = p.c.solver.shooter_samples;
+    so.backend.near_factor = p.c.solver.near_factor;
+    std::unique_ptr<ProgressLine> bar;
+    if (options.progress) bar = std::make_unique<ProgressLine>(so.converge);
+    solver::Progress progress;
+    if (bar) progress = [&](long long shots, double u) { return bar->update(shots, u); };
+    solver::Solution s = solver::solve(p.c, p.mesh, p.grids, p.plan, *backend, so, progress);
+    bar.reset();
+    info.device = backend->device();
+    report::Timing& t = info.timing;
+    t = p.timing;
+    t.direct = s.direct_s;
+    t.solve = s.solve_s;
+    t.gather = s.gather_s;
+    t.projection = s.stage.projection;
+    t.form_factor = s.stage.form_factor;
+    t.total = t.load + t.mesh + t.direct + t.solve + t.gather;
+    return s;
+}
+
+std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Solution& s) {
+    std::vector<CheckResult> out;
+    for (const scene::Expect& e : p.c.expects) {
+        CheckResult r;
+        r.loc = e.loc;
+        r.expected = e.value;
+        switch (e.target) {
+            case scene::Expect::Target::sensor: {
+                r.what = fmt::format("sensor {} lux", e.name);
+                for (std::size_t k = 0; k < p.c.sensors.size(); ++k) {
+                    if (p.c.sensors[k].name == e.name) r.got = s.sensor_lux[k];
+                }
+                break;
+            }
+            case scene::Expect::Target::grid: {
+                r.what = fmt::format("grid {} {}", e.name, e.quantity);
+                for (const auto& g : s.grids) {
+                    if (g.name != e.name) continue;
+                    r.got = e.quantity == "avg_lux" ? g.avg_lux
+                            : e.quantity == "min_lux" ? g.min_lux
+                            : e.quantity == "max_lux" ? g.max_lux
+                                                      : g.u0;
+                }
+                break;
+            }
+            case scene::Expect::Target::surface: {
+                r.what = fmt::format("surface {} {}", e.name, e.quantity);
+                if (e.quantity != "avg_lux") {
+                    r.got = std::nan("");  // thermal quantities: the thermal band is not built
+                    r.what += " (thermal band not in this version)";
+                } else {
+                    r.got = solver::surface_mean_lux(p.mesh, s, e.name);
+                }
+                break;
+            }
+            case scene::Expect::Target::energy_balance: {
+                // Closed scene: everything emitted is absorbed or still unshot; what escaped
+                // (discretisation error in a closed scene) counts against it.
+                r.what = "energy balance (absorbed + unshot = emitted)";
+                r.expected = 0.0;
+                const auto& en = s.energy;
+                r.got = en.emitted_lm > 0.0
+                            ? std::abs(en.emitted_lm - en.absorbed_lm - en.unshot_lm) / en.emitted_lm
+                            : 0.0;
+                r.error = r.got;
+                r.tolerance = e.rel_tol;
+                r.pass = r.got <= e.rel_tol;
+                out.push_back(r);
+                continue;
+            }
+        }
+        r.pass = within(r.got, r.expected, e.rel_tol, e.abs_tol, r.tolerance);
+        r.error = r.expected != 0.0 ? (r.got - r.expected) / std::abs(r.expected) : r.got;
+        out.push_back(r);
+    }
+    return out;
+}
+
+}  // namespace exitance::app

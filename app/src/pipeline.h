@@ -1,0 +1,58 @@
+#pragma once
+/// One run of a case, from file to solution: what `solve`, `check` and `validate` share.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "exitance/mesh/grid.h"
+#include "exitance/mesh/scene_mesh.h"
+#include "exitance/report/report.h"
+#include "exitance/scene/case.h"
+#include "exitance/solver/plan.h"
+#include "exitance/solver/solve.h"
+
+namespace exitance::app {
+
+inline constexpr const char* kVersion = "0.1.0";
+
+struct RunOptions {
+    std::vector<scene::Override> overrides;  ///< --set, --quality and --backend, in order
+    bool progress = false;                   ///< show a progress line on stderr
+};
+
+/// A loaded and meshed case with its effect plan.
+struct Prepared {
+    scene::Case c;
+    mesh::SceneMesh mesh;
+    std::vector<mesh::GridPoints> grids;
+    solver::EffectPlan plan;
+    report::Timing timing;
+};
+
+/// Loads, meshes and plans a case. Throws scene::InputError on bad input.
+Prepared prepare(const std::string& path, const RunOptions& options);
+
+/// Solves a prepared case on the backend its settings choose.
+solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& info);
+
+/// The backend `backend` ("auto", "cpu", "gl") resolves to; throws BackendError when a forced
+/// backend is unavailable.
+std::unique_ptr<solver::ShootingBackend> make_backend(const std::string& backend,
+                                                      std::string& note);
+
+struct BackendError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// One [[expect]] check after a solve.
+struct CheckResult {
+    std::string what;
+    double expected = 0.0, got = 0.0, error = 0.0, tolerance = 0.0;
+    bool pass = false;
+    scene::SourceLoc loc;
+};
+
+std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Solution& s);
+
+}  // namespace exitance::app

@@ -1,0 +1,43 @@
+#pragma once
+/// Calculation grids (SPEC [[grid]]) and sensors as virtual receivers: points that receive
+/// light but neither reflect nor occlude.
+
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "exitance/mesh/scene_mesh.h"
+#include "exitance/scene/case.h"
+
+namespace exitance::mesh {
+
+struct GridPoints {
+    std::string name;
+    double spacing_m = 0.0;          ///< the spacing used (given, or EN 12464-1's rule)
+    std::vector<glm::dvec3> points;
+    glm::dvec3 normal{0.0, 0.0, 1.0};
+};
+
+/// EN 12464-1 grid spacing for a calculation area whose longer side is d metres:
+/// p = 0.2 * 5^log10(d), at most 10 m.
+double en12464_spacing(double d_m);
+
+/// Lays each grid over its face: cells of the spacing centred on the face's extent less the
+/// border, one point per cell centre inside the face, raised by height_m along the face normal.
+/// Throws scene::InputError at the grid when no point fits.
+std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m);
+
+/// Virtual receivers in one list: every grid's points, then every sensor.
+struct VirtualReceivers {
+    std::vector<glm::dvec3> position;
+    std::vector<glm::dvec3> normal;
+    std::vector<int> grid_first;  ///< index of each grid's first point; size grids + 1
+    int sensor_first = 0;         ///< index of the first sensor
+    [[nodiscard]] std::size_t size() const { return position.size(); }
+};
+
+VirtualReceivers virtual_receivers(const std::vector<GridPoints>& grids,
+                                   const std::vector<scene::Sensor>& sensors);
+
+}  // namespace exitance::mesh

@@ -1,0 +1,96 @@
+#pragma once
+/// The meshed scene: surfaces -> planar regions -> patches (shooters) -> texels (receivers).
+/// DESIGN.md §2. Plain structs of arrays; no CGAL or OpenMesh type appears here.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "exitance/scene/case.h"
+
+namespace exitance::mesh {
+
+/// A planar region: connected coplanar faces of one surface side, in its own plane frame.
+/// A point (s, t) of the frame is origin + s*u + t*v; normal = u x v (unit, the front).
+struct Region {
+    std::string name;          ///< the surface name users see: "desk", "room/floor", "model/top"
+    int surface = -1;          ///< index into Case::surfaces
+    int box_face = -1;         ///< 0..5 (scene::kBoxFaces) for box faces, else -1
+    bool back = false;         ///< the back side of a two_sided surface
+    int material = -1;         ///< index into Case::materials
+    scene::BoundaryCondition bc;
+    glm::dvec3 origin{0.0}, u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0}, normal{0.0, 0.0, 1.0};
+    double area_m2 = 0.0;      ///< exact polygon area (holes removed)
+    int first_patch = 0, patch_count = 0;
+    int chart = -1;            ///< index into SceneMesh::charts
+};
+
+/// A shooting patch: one triangle of a region's refined triangulation.
+struct Patch {
+    int region = -1;
+    glm::dvec3 p[3];           ///< vertices, counter-clockwise seen from the front
+    glm::dvec3 centroid{0.0};
+    glm::dvec3 normal{0.0};
+    double area_m2 = 0.0;      ///< sum of its texels' areas (the triangle's area up to texel
+                               ///< ownership at its edges); region sums are exact
+    double shape_area_m2 = 0.0;  ///< the triangle's own area: what emits when it shoots
+    int first_texel = 0, texel_count = 0;
+};
+
+/// A region's texture chart: texel (i, j) is the cell origin + [i, i+1]*du + [j, j+1]*dv.
+struct Chart {
+    int region = -1;
+    glm::dvec3 origin{0.0};
+    glm::dvec3 du{0.0}, dv{0.0};  ///< cell edges in world space (length texel_size_m)
+    int nu = 0, nv = 0;
+};
+
+/// Receiving elements, ordered patch by patch (texels of patch p are
+/// [patches[p].first_texel, +texel_count)). Each is one chart cell clipped to its region.
+struct Texels {
+    std::vector<glm::dvec3> position;  ///< centroid of the clipped cell (lies in the region)
+    std::vector<double> area_m2;       ///< clipped area (> 0)
+    std::vector<double> cell_fraction; ///< area_m2 / full cell area, in (0, 1]
+    std::vector<std::int32_t> patch;
+    std::vector<std::int32_t> region;
+    std::vector<std::int32_t> i, j;    ///< cell index in its region's chart
+    [[nodiscard]] std::size_t size() const { return area_m2.size(); }
+};
+
+/// Triangles every visibility query tests against (all regions, one side each).
+struct Occluders {
+    std::vector<glm::vec3> vertices;
+    std::vector<std::uint32_t> indices;  ///< 3 per triangle
+    std::vector<std::int32_t> region;    ///< per triangle
+};
+
+struct MeshSettings {
+    double texel_size_m = 0.05;
+    double patch_size_m = 0.5;
+    /// Refuse before allocating when the texel count would exceed this.
+    std::int64_t max_texels = 0;  ///< 0: derive from available memory
+};
+
+struct SceneMesh {
+    std::vector<Region> regions;
+    std::vector<Patch> patches;
+    std::vector<Chart> charts;
+    Texels texels;
+    Occluders occluders;
+    std::vector<std::string> surface_names;  ///< distinct region names, first-seen order
+    glm::dvec3 bounds_min{0.0}, bounds_max{0.0};
+    double total_area_m2 = 0.0;
+    std::vector<std::string> warnings;       ///< e.g. degenerate faces dropped
+};
+
+/// Builds regions, CGAL-refined patches and texel charts for every surface of the case.
+/// Throws scene::InputError (pointing at the surface) for geometry it cannot mesh.
+SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings);
+
+/// A planar face named as users name it ("desk", "room/floor"): all regions with that name.
+std::vector<int> find_regions(const SceneMesh& m, const std::string& name);
+
+}  // namespace exitance::mesh

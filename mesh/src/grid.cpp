@@ -1,0 +1,106 @@
+/// Grid layout after EN 12464-1:2021 §5 (calculation grids): cells of spacing p, points at
+/// cell centres, p = 0.2 * 5^log10(d) unless the case gives one.
+
+#include "exitance/mesh/grid.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+namespace exitance::mesh {
+namespace {
+
+/// Whether a point of the region's plane lies in one of its triangles (patches and occluders
+/// cover the region exactly, so the occluder triangles of the region answer it).
+bool inside_region(const SceneMesh& m, int region, const glm::dvec3& p) {
+    const glm::dvec3 n = m.regions[static_cast<std::size_t>(region)].normal;
+    for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
+        if (m.occluders.region[t] != region) continue;
+        const glm::dvec3 a(m.occluders.vertices[m.occluders.indices[3 * t]]);
+        const glm::dvec3 b(m.occluders.vertices[m.occluders.indices[3 * t + 1]]);
+        const glm::dvec3 c(m.occluders.vertices[m.occluders.indices[3 * t + 2]]);
+        const double eps = -1e-9;
+        if (glm::dot(glm::cross(b - a, p - a), n) >= eps &&
+            glm::dot(glm::cross(c - b, p - b), n) >= eps &&
+            glm::dot(glm::cross(a - c, p - c), n) >= eps) {
+            return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
+double en12464_spacing(double d_m) {
+    return std::min(10.0, 0.2 * std::pow(5.0, std::log10(std::max(d_m, 1e-3))));
+}
+
+std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
+    std::vector<GridPoints> out;
+    for (const scene::Grid& g : c.grids) {
+        GridPoints gp;
+        gp.name = g.name;
+        for (int region : find_regions(m, g.over)) {
+            const Region& r = m.regions[static_cast<std::size_t>(region)];
+            if (r.back) continue;
+            // The region's extent in its own frame, from its triangles.
+            double s0 = std::numeric_limits<double>::max(), s1 = -s0, t0 = s0, t1 = -s0;
+            for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
+                if (m.occluders.region[t] != region) continue;
+                for (int q = 0; q < 3; ++q) {
+                    const glm::dvec3 p(m.occluders.vertices[m.occluders.indices[3 * t + q]]);
+                    const double s = glm::dot(p - r.origin, r.u), tt = glm::dot(p - r.origin, r.v);
+                    s0 = std::min(s0, s), s1 = std::max(s1, s);
+                    t0 = std::min(t0, tt), t1 = std::max(t1, tt);
+                }
+            }
+            s0 += g.border_m, s1 -= g.border_m, t0 += g.border_m, t1 -= g.border_m;
+            if (s1 <= s0 || t1 <= t0) continue;
+            const double spacing = g.spacing_m ? *g.spacing_m : en12464_spacing(std::max(s1 - s0, t1 - t0));
+            gp.spacing_m = spacing;
+            gp.normal = g.normal ? glm::normalize(*g.normal) : r.normal;
+            const int nu = std::max(1, static_cast<int>(std::floor((s1 - s0) / spacing + 1e-9)));
+            const int nv = std::max(1, static_cast<int>(std::floor((t1 - t0) / spacing + 1e-9)));
+            const double os = s0 + 0.5 * ((s1 - s0) - (nu - 1) * spacing);
+            const double ot = t0 + 0.5 * ((t1 - t0) - (nv - 1) * spacing);
+            for (int j = 0; j < nv; ++j) {
+                for (int i = 0; i < nu; ++i) {
+                    const glm::dvec3 on_face = r.origin + (os + i * spacing) * r.u +
+                                               (ot + j * spacing) * r.v;
+                    if (!inside_region(m, region, on_face)) continue;
+                    gp.points.push_back(on_face + g.height_m * r.normal);
+                }
+            }
+        }
+        if (gp.points.empty()) {
+            throw scene::InputError(
+                g.loc, fmt::format("grid '{}' has no point: face '{}' is smaller than twice its "
+                                   "border ({} m)", g.name, g.over, g.border_m));
+        }
+        out.push_back(std::move(gp));
+    }
+    return out;
+}
+
+VirtualReceivers virtual_receivers(const std::vector<GridPoints>& grids,
+                                   const std::vector<scene::Sensor>& sensors) {
+    VirtualReceivers v;
+    for (const GridPoints& g : grids) {
+        v.grid_first.push_back(static_cast<int>(v.position.size()));
+        for (const auto& p : g.points) {
+            v.position.push_back(p);
+            v.normal.push_back(g.normal);
+        }
+    }
+    v.grid_first.push_back(static_cast<int>(v.position.size()));
+    v.sensor_first = static_cast<int>(v.position.size());
+    for (const scene::Sensor& s : sensors) {
+        v.position.push_back(s.position);
+        v.normal.push_back(glm::normalize(s.normal));
+    }
+    return v;
+}
+
+}  // namespace exitance::mesh

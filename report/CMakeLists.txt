@@ -1,0 +1,6 @@
+add_library(exitance_report src/report.cpp)
+add_library(exitance::report ALIAS exitance_report)
+target_include_directories(exitance_report PUBLIC include)
+target_link_libraries(exitance_report
+  PUBLIC exitance::solver nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt exitance_warnings)

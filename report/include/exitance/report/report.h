@@ -1,0 +1,52 @@
+#pragma once
+/// Writers for the output directory (SPEC.md "Output directory") and the one-screen summary.
+/// Every file is written under a temporary name and renamed, so no final name ever holds a
+/// half-written file.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "exitance/mesh/scene_mesh.h"
+#include "exitance/scene/case.h"
+#include "exitance/solver/plan.h"
+#include "exitance/solver/solve.h"
+
+namespace exitance::report {
+
+/// Wall-clock seconds per stage (SPEC timing_s), plus the backend's stage totals.
+struct Timing {
+    double load = 0.0, mesh = 0.0, direct = 0.0, solve = 0.0, gather = 0.0, report = 0.0,
+           total = 0.0, projection = 0.0, form_factor = 0.0;
+};
+
+/// What a run was, beside its results.
+struct RunInfo {
+    std::string version;
+    std::string backend;  ///< "cpu" | "gl"
+    std::string device;
+    std::string quality;
+    Timing timing;
+};
+
+/// The summary.json object.
+nlohmann::json summary_json(const scene::Case& c, const mesh::SceneMesh& m,
+                            const solver::EffectPlan& plan, const solver::Solution& s,
+                            const RunInfo& info);
+
+/// Writes summary.json, patches.csv, grid-<name>.csv and sensors.csv into `dir` (created if
+/// needed). `info.timing.report` is filled with the time the writing took.
+void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
+                   const mesh::SceneMesh& m, const solver::EffectPlan& plan,
+                   const solver::Solution& s, RunInfo& info);
+
+/// The human summary printed on stdout after a solve.
+std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
+                           const solver::EffectPlan& plan, const solver::Solution& s,
+                           const RunInfo& info);
+
+/// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
+void write_file_atomic(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace exitance::report

@@ -1,0 +1,197 @@
+/// summary.json, patches.csv, grid and sensor tables, and the stdout summary.
+
+#include "exitance/report/report.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace exitance::report {
+namespace {
+
+using nlohmann::json;
+
+json effect_json(const solver::EffectDecision& d) { return {{"on", d.on}, {"why", d.why}}; }
+
+/// Shortest text that reads back as the same double.
+std::string num(double x) {
+    if (!std::isfinite(x)) return "nan";
+    return fmt::format("{}", x);
+}
+
+std::string csv_field(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char ch : s) {
+        if (ch == '"') out += '"';
+        out += ch;
+    }
+    return out + "\"";
+}
+
+}  // namespace
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+    const std::filesystem::path tmp =
+        path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << text;
+        out.flush();
+        if (!out) {
+            std::error_code ec;
+            std::filesystem::remove(tmp, ec);
+            throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+        }
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::EffectPlan& plan,
+                  const solver::Solution& s, const RunInfo& info) {
+    json j;
+    j["case"] = c.name;
+    j["version"] = info.version;
+    j["backend"] = info.backend;
+    j["device"] = info.device;
+    j["quality"] = info.quality;
+    j["effects"] = {{"direct", effect_json(plan.direct)},
+                    {"shadows", effect_json(plan.shadows)},
+                    {"interreflection", effect_json(plan.interreflection)},
+                    {"thermal", effect_json(plan.thermal)}};
+    j["mesh"] = {{"surfaces", m.surface_names.size()},
+                 {"regions", m.regions.size()},
+                 {"patches", m.patches.size()},
+                 {"texels", m.texels.size()},
+                 {"texel_size_m", c.solver.texel_size_m},
+                 {"patch_size_m", c.solver.patch_size_m},
+                 {"area_m2", m.total_area_m2},
+                 {"patch_density_cv_p95", s.patch_density_cv_p95}};
+    j["solve"] = {{"shots", s.shots},
+                  {"converged", s.converged},
+                  {"unshot_fraction", s.unshot_fraction},
+                  {"converge", c.solver.converge},
+                  {"max_shots", c.solver.max_shots},
+                  {"shooter_samples", c.solver.shooter_samples}};
+    j["energy"] = {{"emitted_lm", s.energy.emitted_lm},
+                   {"absorbed_lm", s.energy.absorbed_lm},
+                   {"escaped_lm", s.energy.escaped_lm},
+                   {"unshot_lm", s.energy.unshot_lm},
+                   {"balance_error", s.energy.balance_error()}};
+    const Timing& t = info.timing;
+    j["timing_s"] = {{"load", t.load},     {"mesh", t.mesh},     {"direct", t.direct},
+                     {"solve", t.solve},   {"gather", t.gather}, {"report", t.report},
+                     {"total", t.total},   {"projection", t.projection},
+                     {"form_factor", t.form_factor}};
+    json grids = json::object();
+    for (const auto& g : s.grids) {
+        grids[g.name] = {{"points", g.points.size()}, {"spacing_m", g.spacing_m},
+                         {"avg_lux", g.avg_lux},      {"min_lux", g.min_lux},
+                         {"max_lux", g.max_lux},      {"u0", g.u0}};
+    }
+    j["grids"] = grids;
+    json sensors = json::object();
+    for (std::size_t k = 0; k < c.sensors.size(); ++k) sensors[c.sensors[k].name] = s.sensor_lux[k];
+    j["sensors"] = sensors;
+    return j;
+}
+
+void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
+                   const mesh::SceneMesh& m, const solver::EffectPlan& plan,
+                   const solver::Solution& s, RunInfo& info) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::filesystem::create_directories(dir);
+
+    std::string text = "patch,surface,material,area_m2,cx,cy,cz,nx,ny,nz,illuminance_lux,"
+                       "exitance_lm_m2,incident_lm,absorbed_lm\n";
+    for (std::size_t p = 0; p < m.patches.size(); ++p) {
+        const mesh::Patch& pa = m.patches[p];
+        const mesh::Region& r = m.regions[static_cast<std::size_t>(pa.region)];
+        const solver::PatchResult& pr = s.patches[p];
+        text += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p, csv_field(r.name),
+                            csv_field(c.materials[static_cast<std::size_t>(r.material)].name),
+                            num(pa.area_m2), num(pa.centroid.x), num(pa.centroid.y),
+                            num(pa.centroid.z), num(pa.normal.x), num(pa.normal.y),
+                            num(pa.normal.z), num(pr.illuminance_lux), num(pr.exitance_lm_m2),
+                            num(pr.incident_lm), num(pr.absorbed_lm));
+    }
+    write_file_atomic(dir / "patches.csv", text);
+
+    for (const auto& g : s.grids) {
+        text = "x,y,z,lux\n";
+        for (std::size_t k = 0; k < g.points.size(); ++k) {
+            text += fmt::format("{},{},{},{}\n", num(g.points[k].x), num(g.points[k].y),
+                                num(g.points[k].z), num(g.lux[k]));
+        }
+        write_file_atomic(dir / fmt::format("grid-{}.csv", g.name), text);
+    }
+
+    text = "name,x,y,z,lux,measured_lux,residual_lux\n";
+    for (std::size_t k = 0; k < c.sensors.size(); ++k) {
+        const scene::Sensor& sn = c.sensors[k];
+        const double lux = s.sensor_lux[k];
+        const std::string measured = sn.measured_lux ? num(*sn.measured_lux) : "";
+        const std::string residual = sn.measured_lux ? num(lux - *sn.measured_lux) : "";
+        text += fmt::format("{},{},{},{},{},{},{}\n", csv_field(sn.name), num(sn.position.x),
+                            num(sn.position.y), num(sn.position.z), num(lux), measured, residual);
+    }
+    write_file_atomic(dir / "sensors.csv", text);
+
+    info.timing.report = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    info.timing.total += info.timing.report;
+    write_file_atomic(dir / "summary.json", summary_json(c, m, plan, s, info).dump(2) + "\n");
+}
+
+std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
+                           const solver::EffectPlan& plan, const solver::Solution& s,
+                           const RunInfo& info) {
+    std::string out;
+    auto line = [&](const std::string& l) { out += l + "\n"; };
+    auto effect = [](const char* name, const solver::EffectDecision& d) {
+        return fmt::format("  {:<16} {:<4} {}", name, d.on ? "on" : "off", d.why);
+    };
+    line(fmt::format("exitance {}: case '{}' on {} ({})", info.version, c.name, info.backend,
+                     info.device));
+    line("effects");
+    line(effect("direct", plan.direct));
+    line(effect("shadows", plan.shadows));
+    line(effect("interreflection", plan.interreflection));
+    line(effect("thermal", plan.thermal));
+    line(fmt::format("mesh      {} surfaces, {} patches, {} texels (quality {}: texel {} m, patch {} m)",
+                     m.surface_names.size(), m.patches.size(), m.texels.size(), info.quality,
+                     c.solver.texel_size_m, c.solver.patch_size_m));
+    line(fmt::format("solve     {} shots, {}, unshot {:.3g} % of emitted (converge {:.3g} %)",
+                     s.shots, s.converged ? "converged" : "NOT converged (max_shots reached)",
+                     100.0 * s.unshot_fraction, 100.0 * c.solver.converge));
+    line(fmt::format("energy    emitted {:.6g} lm, absorbed {:.6g} lm, escaped {:.4g} lm, unshot "
+                     "{:.4g} lm, balance error {:.2g}",
+                     s.energy.emitted_lm, s.energy.absorbed_lm, s.energy.escaped_lm,
+                     s.energy.unshot_lm, s.energy.balance_error()));
+    const Timing& t = info.timing;
+    line(fmt::format("time      load {:.3f} s, mesh {:.3f} s, direct {:.3f} s, solve {:.3f} s, "
+                     "gather {:.3f} s, report {:.3f} s, total {:.3f} s",
+                     t.load, t.mesh, t.direct, t.solve, t.gather, t.report, t.total));
+    for (const auto& g : s.grids) {
+        line(fmt::format("grid      {}: {} points at {:.3g} m, Eavg {:.1f} lx, Emin {:.1f} lx, "
+                         "Emax {:.1f} lx, U0 {:.2f}",
+                         g.name, g.points.size(), g.spacing_m, g.avg_lux, g.min_lux, g.max_lux,
+                         g.u0));
+    }
+    if (!c.sensors.empty()) {
+        std::string l = "sensors  ";
+        for (std::size_t k = 0; k < c.sensors.size(); ++k) {
+            l += fmt::format(" {} {:.1f} lx{}", c.sensors[k].name, s.sensor_lux[k],
+                             k + 1 < c.sensors.size() ? "," : "");
+        }
+        line(l);
+    }
+    return out;
+}
+
+}  // namespace exitance::report

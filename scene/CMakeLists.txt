@@ -1,0 +1,10 @@
+add_library(exitance_scene
+  src/source_loc.cpp
+  src/case.cpp
+  src/case_parser.cpp
+  src/suggest.cpp
+  src/toml_reader.cpp
+)
+add_library(exitance::scene ALIAS exitance_scene)
+target_include_directories(exitance_scene PUBLIC include)
+target_link_libraries(exitance_scene PUBLIC glm::glm PRIVATE tomlplusplus::tomlplusplus fmt::fmt exitance_warnings)

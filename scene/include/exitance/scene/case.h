@@ -1,0 +1,220 @@
+#pragma once
+/// The case file (SPEC.md "Case file") as plain structs. Every entity keeps the SourceLoc of the
+/// TOML table or key it came from so later checks (meshing, solving) can point at the line.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "exitance/scene/source_loc.h"
+
+namespace exitance::scene {
+
+enum class Quality { draft, normal, high };
+enum class EffectMode { automatic, on, off };
+
+/// Solver knobs. Values come from the quality preset unless the case (or --set) gives them.
+struct SolverSettings {
+    std::string backend = "auto";  ///< auto | gl | cpu
+    Quality quality = Quality::normal;
+    double texel_size_m = 0.05;     ///< receiving element size
+    double patch_size_m = 0.5;      ///< longest shooting patch edge
+    bool adaptive = true;           ///< refine patches toward constant energy density
+    double converge = 1e-3;         ///< stop when unshot <= converge * emitted
+    std::int64_t max_shots = 200000;
+    int shooter_samples = 4;        ///< visibility rays from a receiver to a shooting patch (extension)
+    /// Exact form factor where the receiver is nearer the patch than near_factor * sqrt(A),
+    /// the disc approximation beyond (extension). The disc term's worst error is about
+    /// 0.48 / near_factor^2 (tests/solver/form_factor_test.cpp): 100 keeps it at 5e-5, under
+    /// the 1e-4 energy closure the reference must hold.
+    double near_factor = 100.0;
+    SourceLoc loc;                  ///< the [solver] table (or the file when absent)
+};
+
+/// The knob values of a quality preset (what `check` prints).
+SolverSettings preset(Quality q);
+const char* to_string(Quality q);
+const char* to_string(EffectMode m);
+
+struct Effects {
+    EffectMode direct = EffectMode::automatic;
+    EffectMode shadows = EffectMode::automatic;
+    EffectMode interreflection = EffectMode::automatic;
+    EffectMode thermal = EffectMode::automatic;
+    SourceLoc loc;
+};
+
+struct Environment {
+    double temperature_K = 0.0;
+    SourceLoc loc;
+};
+
+struct Material {
+    std::string name;
+    glm::dvec3 reflectance_rgb{0.0};  ///< each in [0, 1)
+    double reflectance = 0.0;         ///< luminous Y = 0.2126 R + 0.7152 G + 0.0722 B
+    bool coloured = false;            ///< given as [r, g, b] with unequal channels
+    double emissivity = 0.9;          ///< thermal band, (0, 1]
+    SourceLoc loc;
+};
+
+/// Boundary conditions of a surface (or one box face). Unset optionals mean "not given".
+struct BoundaryCondition {
+    std::optional<double> temperature_K;
+    std::optional<double> heat_flux_W_m2;
+    double exitance_lm_m2 = 0.0;  ///< self-luminous (visible band), >= 0
+    SourceLoc loc;
+};
+
+/// Scale, then rotate about x, y, z (degrees, in that order), then translate.
+struct Transform {
+    double scale = 1.0;
+    glm::dvec3 rotate_deg{0.0};
+    glm::dvec3 translate{0.0};
+    [[nodiscard]] glm::dvec3 apply_point(const glm::dvec3& p) const;
+    [[nodiscard]] bool is_identity() const;
+};
+
+enum class ShapeKind { box, rectangle, polygon, mesh };
+
+/// Names of the six box faces, in the order mesh/ builds them.
+inline constexpr const char* kBoxFaces[6] = {"floor", "ceiling", "x-", "x+", "y-", "y+"};
+
+struct Surface {
+    std::string name;
+    ShapeKind kind = ShapeKind::rectangle;
+    SourceLoc loc;        ///< the [[surface]] table
+    SourceLoc shape_loc;  ///< the box / rectangle / polygon / mesh key
+
+    // box: closed room, faces point inward
+    glm::dvec3 box_min{0.0}, box_max{0.0};
+    // rectangle: front normal = u x v
+    glm::dvec3 origin{0.0}, u{0.0}, v{0.0};
+    // polygon: planar, counter-clockwise seen from the front; holes inside it
+    std::vector<glm::dvec3> polygon;
+    std::vector<std::vector<glm::dvec3>> holes;
+    // mesh: path resolved against the case file's folder
+    std::filesystem::path mesh_path;
+
+    int material = -1;  ///< index into Case::materials
+    SourceLoc material_loc;
+    /// box only: per-face material index (kBoxFaces order), -1 = the surface's material
+    int face_material[6] = {-1, -1, -1, -1, -1, -1};
+    bool two_sided = false;
+    Transform transform;
+    BoundaryCondition bc;                           ///< the whole surface
+    /// box only, kBoxFaces order; overrides bc. When set it is complete for that face: the
+    /// surface's conditions with the face's replacing them (a face temperature or flux replaces
+    /// both thermal conditions, a face exitance the exitance).
+    std::optional<BoundaryCondition> face_bc[6];
+};
+
+struct LuminaireArray {
+    int count_u = 1, count_v = 1;
+    glm::dvec3 step_u{0.0}, step_v{0.0};
+};
+
+struct Luminaire {
+    std::string name;
+    glm::dvec3 position{0.0};
+    double flux_lm = 0.0;            ///< isotropic point source flux (before multiplier/maintenance)
+    std::filesystem::path photometry;  ///< empty: isotropic (photometry files: a later issue)
+    glm::dvec3 aim{0.0, 0.0, -1.0};  ///< unit vector (normalised on load)
+    double rotation_deg = 0.0;
+    double multiplier = 1.0;
+    double maintenance_factor = 1.0;
+    LuminaireArray array;
+    SourceLoc loc;
+};
+
+/// One placed copy of a luminaire (arrays expanded).
+struct LuminaireInstance {
+    int luminaire = -1;   ///< index into Case::luminaires
+    std::string name;     ///< "name" or "name[i,j]" for array copies
+    glm::dvec3 position{0.0};
+    double flux_lm = 0.0; ///< flux_lm * multiplier * maintenance_factor
+};
+
+struct Grid {
+    std::string name;
+    std::string over;   ///< a planar face: "desk", "room/floor", "model/top"
+    double height_m = 0.0;
+    double border_m = 0.0;
+    std::optional<double> spacing_m;  ///< absent: EN 12464-1 p = 0.2 * 5^log10(d)
+    std::optional<glm::dvec3> normal; ///< absent: the face normal; unit (normalised on load)
+    SourceLoc loc;
+};
+
+struct Sensor {
+    std::string name;
+    glm::dvec3 position{0.0};
+    glm::dvec3 normal{0.0, 0.0, 1.0};  ///< unit (normalised on load)
+    std::optional<double> measured_lux;
+    SourceLoc loc;
+};
+
+struct Fit {
+    std::vector<std::string> materials;
+    double bound_lo = 0.02, bound_hi = 0.95;
+    std::string loss = "huber";
+    double loss_scale_lux = 20.0;
+    SourceLoc loc;
+};
+
+struct View {
+    std::string name;
+    glm::dvec3 eye{0.0}, target{1.0, 0.0, 0.0}, up{0.0, 0.0, 1.0};
+    double fov_deg = 70.0;
+    int width = 960, height = 640;
+    SourceLoc loc;
+};
+
+/// One [[expect]] entry: a quantity of a sensor, grid or surface, or the energy balance.
+struct Expect {
+    enum class Target { sensor, grid, surface, energy_balance };
+    Target target = Target::sensor;
+    std::string name;      ///< sensor / grid / surface name (empty for energy_balance)
+    std::string quantity;  ///< lux | avg_lux | min_lux | max_lux | u0 | net_heat_W | temperature_K | balance
+    double value = 0.0;    ///< expected value (0 for energy_balance)
+    double rel_tol = 0.01;
+    double abs_tol = 0.0;  ///< extension: passes when |got - value| <= max(abs_tol, rel_tol*|value|)
+    SourceLoc loc;
+};
+
+struct Case {
+    std::string name;
+    std::filesystem::path path;  ///< the case file as given
+    std::filesystem::path dir;   ///< its folder (relative paths resolve here)
+    SolverSettings solver;
+    Effects effects;
+    Environment environment;
+    std::vector<Material> materials;
+    std::vector<Surface> surfaces;
+    std::vector<Luminaire> luminaires;
+    std::vector<Grid> grids;
+    std::vector<Sensor> sensors;
+    std::optional<Fit> fit;
+    std::vector<View> views;
+    std::vector<Expect> expects;
+
+    [[nodiscard]] int find_material(const std::string& name) const;  ///< -1 when absent
+    [[nodiscard]] std::vector<LuminaireInstance> luminaire_instances() const;
+};
+
+/// A `--set KEY=VALUE` override (dotted path into the case file, e.g. "solver.texel_size_m").
+struct Override {
+    std::string key;
+    std::string value;  ///< TOML syntax: 0.02, true, "gl"
+};
+
+/// Reads and validates a case file. Overrides are applied before validation, so a bad override
+/// is reported like a bad key. Throws InputError (file:line:col) on any problem.
+Case load_case(const std::filesystem::path& path, const std::vector<Override>& overrides = {});
+
+}  // namespace exitance::scene

@@ -1,0 +1,236 @@
+#include "toml_reader.h"
+
+#include <cmath>
+#include <tuple>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include "suggest.h"
+
+namespace exitance::scene::detail {
+
+std::string Scope::field(std::string_view key) const { return prefix + std::string(key) + owner; }
+
+Scope Scope::nested(std::string_view key) const {
+    return Scope{"in " + field(key), prefix + std::string(key) + ".", owner};
+}
+
+bool Range::contains(double x) const {
+    const bool above = lo_open ? x > lo : x >= lo;
+    const bool below = hi_open ? x < hi : x <= hi;
+    return above && below;
+}
+
+std::string Range::str() const {
+    if (std::isinf(hi)) {
+        return fmt::format("{} {}", lo_open ? ">" : ">=", format_number(lo));
+    }
+    return fmt::format("in {}{}, {}{}", lo_open ? "(" : "[", format_number(lo), format_number(hi),
+                       hi_open ? ")" : "]");
+}
+
+std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+        case toml::node_type::table:
+            return "table";
+        case toml::node_type::array:
+            return "array";
+        case toml::node_type::string:
+            return "string";
+        case toml::node_type::integer:
+            return "integer";
+        case toml::node_type::floating_point:
+            return "float";
+        case toml::node_type::boolean:
+            return "boolean";
+        case toml::node_type::date:
+            return "date";
+        case toml::node_type::time:
+            return "time";
+        case toml::node_type::date_time:
+            return "date-time";
+        case toml::node_type::none:
+            break;
+    }
+    return "nothing";
+}
+
+std::string format_number(double x) { return fmt::format("{}", x); }
+
+std::string format_vec3(const glm::dvec3& v) {
+    return fmt::format("[{}, {}, {}]", format_number(v.x), format_number(v.y), format_number(v.z));
+}
+
+std::string format_value(const toml::node& n) {
+    if (const auto* s = n.as_string()) {
+        return "\"" + s->get() + "\"";
+    }
+    if (const auto* i = n.as_integer()) {
+        return std::to_string(i->get());
+    }
+    if (const auto* f = n.as_floating_point()) {
+        return format_number(f->get());
+    }
+    if (const auto* b = n.as_boolean()) {
+        return b->get() ? "true" : "false";
+    }
+    return type_name(n);
+}
+
+SourceLoc Reader::loc(const toml::source_region& region) const {
+    if (region.path && *region.path == kOverrideFile) {
+        return SourceLoc{std::string(kOverrideFile), 1, 1};
+    }
+    return SourceLoc{file_, static_cast<int>(region.begin.line),
+                     static_cast<int>(region.begin.column)};
+}
+
+void Reader::fail(const SourceLoc& at, const std::string& message) const {
+    throw InputError(at, message);
+}
+
+const toml::table& Reader::table(const toml::node& n, const Scope& s, std::string_view key) const {
+    if (const auto* t = n.as_table()) {
+        return *t;
+    }
+    fail(n, fmt::format("{} must be a table, got {}", s.field(key), type_name(n)));
+}
+
+const toml::array& Reader::array(const toml::node& n, const Scope& s, std::string_view key) const {
+    if (const auto* a = n.as_array()) {
+        return *a;
+    }
+    fail(n, fmt::format("{} must be an array, got {}", s.field(key), type_name(n)));
+}
+
+std::string Reader::string(const toml::node& n, const Scope& s, std::string_view key) const {
+    if (const auto* v = n.as_string()) {
+        return v->get();
+    }
+    fail(n, fmt::format("{} must be a string, got {}", s.field(key), type_name(n)));
+}
+
+std::string Reader::name(const toml::node& n, const Scope& s, std::string_view key) const {
+    std::string out = string(n, s, key);
+    if (out.empty()) {
+        fail(n, fmt::format("{} must not be empty", s.field(key)));
+    }
+    return out;
+}
+
+bool Reader::boolean(const toml::node& n, const Scope& s, std::string_view key) const {
+    if (const auto* v = n.as_boolean()) {
+        return v->get();
+    }
+    fail(n, fmt::format("{} must be true or false, got {}", s.field(key), type_name(n)));
+}
+
+double Reader::number(const toml::node& n, const Scope& s, std::string_view key) const {
+    if (const auto* i = n.as_integer()) {
+        return static_cast<double>(i->get());
+    }
+    if (const auto* f = n.as_floating_point()) {
+        if (!std::isfinite(f->get())) {
+            fail(n,
+                 fmt::format("{} must be finite, got {}", s.field(key), format_number(f->get())));
+        }
+        return f->get();
+    }
+    fail(n, fmt::format("{} must be a number, got {}", s.field(key), type_name(n)));
+}
+
+double Reader::number(const toml::node& n, const Scope& s, std::string_view key,
+                      const Range& range) const {
+    const double x = number(n, s, key);
+    if (!range.contains(x)) {
+        fail(n, fmt::format("{} must be {}, got {}", s.field(key), range.str(), format_number(x)));
+    }
+    return x;
+}
+
+std::int64_t Reader::integer(const toml::node& n, const Scope& s, std::string_view key) const {
+    if (const auto* i = n.as_integer()) {
+        return i->get();
+    }
+    fail(n, fmt::format("{} must be an integer, got {}", s.field(key), type_name(n)));
+}
+
+std::int64_t Reader::integer(const toml::node& n, const Scope& s, std::string_view key,
+                             std::int64_t lo, std::int64_t hi) const {
+    const std::int64_t x = integer(n, s, key);
+    if (x < lo) {
+        fail(n, fmt::format("{} must be >= {}, got {}", s.field(key), lo, x));
+    }
+    if (x > hi) {
+        fail(n, fmt::format("{} must be <= {}, got {}", s.field(key), hi, x));
+    }
+    return x;
+}
+
+glm::dvec3 Reader::vec3(const toml::node& n, const Scope& s, std::string_view key) const {
+    const auto* a = n.as_array();
+    if (a == nullptr) {
+        fail(n,
+             fmt::format("{} must be an array of 3 numbers, got {}", s.field(key), type_name(n)));
+    }
+    if (a->size() != 3) {
+        fail(n, fmt::format("{} must be an array of 3 numbers, got {} elements", s.field(key),
+                            a->size()));
+    }
+    glm::dvec3 out{0.0};
+    for (int i = 0; i < 3; ++i) {
+        out[i] = number(*a->get(static_cast<std::size_t>(i)), s, fmt::format("{}[{}]", key, i));
+    }
+    return out;
+}
+
+glm::dvec3 Reader::direction(const toml::node& n, const Scope& s, std::string_view key) const {
+    const glm::dvec3 v = vec3(n, s, key);
+    if (!(glm::dot(v, v) > 0.0)) {
+        fail(n, fmt::format("{} must be a non-zero vector", s.field(key)));
+    }
+    return v;
+}
+
+std::size_t Reader::choice(const toml::node& n, const Scope& s, std::string_view key,
+                           std::initializer_list<std::string_view> options) const {
+    const std::string value = string(n, s, key);
+    std::string listed;
+    std::size_t i = 0;
+    for (const std::string_view option : options) {
+        if (value == option) {
+            return i;
+        }
+        listed += i == 0 ? "" : (i + 1 == options.size() ? " or " : ", ");
+        listed += fmt::format("\"{}\"", option);
+        ++i;
+    }
+    fail(n, fmt::format("{} must be {}, got \"{}\"", s.field(key), listed, value));
+}
+
+std::vector<std::pair<const toml::key*, const toml::node*>> Reader::in_file_order(
+    const toml::table& t) {
+    std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+    for (const auto& [key, value] : t) {
+        entries.emplace_back(&key, &value);
+    }
+    const auto order = [](const toml::key& k) {
+        const toml::source_region& r = k.source();
+        const bool from_file = r.path && *r.path != kOverrideFile;
+        return std::tuple{from_file ? 1 : 0, r.begin.line, r.begin.column};
+    };
+    std::stable_sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+        return order(*a.first) < order(*b.first);
+    });
+    return entries;
+}
+
+void Reader::unknown_key(const toml::key& k, const Scope& s,
+                         std::initializer_list<std::string_view> known) const {
+    const std::vector<std::string> candidates(known.begin(), known.end());
+    fail(k,
+         fmt::format("unknown key '{}' {}{}", k.str(), s.where, did_you_mean(k.str(), candidates)));
+}
+
+}  // namespace exitance::scene::detail

@@ -1,0 +1,135 @@
+#pragma once
+/// Typed, located access to a parsed TOML document: every getter checks the type (and
+/// finiteness) of a value and throws InputError at the value's file:line:col otherwise.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <toml++/toml.h>
+#include <glm/vec3.hpp>
+
+#include "exitance/scene/source_loc.h"
+
+namespace exitance::scene::detail {
+
+/// Source path given to `--set` snippets; nodes parsed from it report "--set:1:1".
+inline constexpr std::string_view kOverrideFile = "--set";
+
+/// Where a table sits in the case file, for messages. A value's name in a message is
+/// `prefix + key + owner`: "solver.converge", "box.min of surface 'room'".
+struct Scope {
+    std::string where;   ///< after an unknown key: "in [solver]", "at top level"
+    std::string prefix;  ///< dotted path of the table inside its entity: "solver.", "box."
+    std::string owner;   ///< the named entity: " of material 'wall'", or ""
+
+    /// The name of `key` of this table in messages.
+    [[nodiscard]] std::string field(std::string_view key) const;
+    /// The scope of the inline table at `key` of this table.
+    [[nodiscard]] Scope nested(std::string_view key) const;
+};
+
+/// An interval of allowed numbers; `hi` infinite means unbounded above.
+struct Range {
+    double lo = 0.0;
+    double hi = std::numeric_limits<double>::infinity();
+    bool lo_open = false;
+    bool hi_open = true;
+
+    [[nodiscard]] bool contains(double x) const;
+    /// "> 0", ">= 0", "in [0, 1)", "in (0, 1]".
+    [[nodiscard]] std::string str() const;
+};
+
+inline constexpr Range kPositive{0.0, std::numeric_limits<double>::infinity(), true, true};
+inline constexpr Range kNonNegative{0.0, std::numeric_limits<double>::infinity(), false, true};
+inline constexpr Range kReflectance{0.0, 1.0, false, true};   ///< [0, 1)
+inline constexpr Range kUnitFraction{0.0, 1.0, true, false};  ///< (0, 1]
+
+/// "string", "integer", "float", "array", "table", ...
+[[nodiscard]] std::string type_name(const toml::node& n);
+/// Shortest round-trip decimal: 1.2, 0.001, inf.
+[[nodiscard]] std::string format_number(double x);
+/// "[0, 0, 3]"
+[[nodiscard]] std::string format_vec3(const glm::dvec3& v);
+/// A TOML value as the user wrote it, for "got ..." in messages.
+[[nodiscard]] std::string format_value(const toml::node& n);
+
+class Reader {
+public:
+    /// `file` is the case file's path as the user gave it; it starts every message.
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+
+    [[nodiscard]] const std::string& file() const { return file_; }
+    [[nodiscard]] SourceLoc loc(const toml::source_region& region) const;
+    [[nodiscard]] SourceLoc loc(const toml::node& n) const { return loc(n.source()); }
+    [[nodiscard]] SourceLoc loc(const toml::key& k) const { return loc(k.source()); }
+
+    [[noreturn]] void fail(const SourceLoc& at, const std::string& message) const;
+    [[noreturn]] void fail(const toml::node& at, const std::string& message) const {
+        fail(loc(at), message);
+    }
+    [[noreturn]] void fail(const toml::key& at, const std::string& message) const {
+        fail(loc(at), message);
+    }
+
+    [[nodiscard]] const toml::table& table(const toml::node& n, const Scope& s,
+                                           std::string_view key) const;
+    [[nodiscard]] const toml::array& array(const toml::node& n, const Scope& s,
+                                           std::string_view key) const;
+    [[nodiscard]] std::string string(const toml::node& n, const Scope& s,
+                                     std::string_view key) const;
+    /// A string that must not be empty.
+    [[nodiscard]] std::string name(const toml::node& n, const Scope& s, std::string_view key) const;
+    [[nodiscard]] bool boolean(const toml::node& n, const Scope& s, std::string_view key) const;
+    /// A finite number; integers are accepted.
+    [[nodiscard]] double number(const toml::node& n, const Scope& s, std::string_view key) const;
+    /// A finite number inside `range`.
+    [[nodiscard]] double number(const toml::node& n, const Scope& s, std::string_view key,
+                                const Range& range) const;
+    [[nodiscard]] std::int64_t integer(const toml::node& n, const Scope& s,
+                                       std::string_view key) const;
+    /// An integer in [lo, hi].
+    [[nodiscard]] std::int64_t integer(const toml::node& n, const Scope& s, std::string_view key,
+                                       std::int64_t lo, std::int64_t hi) const;
+    /// An array of 3 finite numbers.
+    [[nodiscard]] glm::dvec3 vec3(const toml::node& n, const Scope& s, std::string_view key) const;
+    /// An array of 3 finite numbers, not all zero.
+    [[nodiscard]] glm::dvec3 direction(const toml::node& n, const Scope& s,
+                                       std::string_view key) const;
+    /// The index of the string value in `options`.
+    [[nodiscard]] std::size_t choice(const toml::node& n, const Scope& s, std::string_view key,
+                                     std::initializer_list<std::string_view> options) const;
+
+    /// Entries of a table ordered as they appear in the input (`--set` values first), so the
+    /// first error reported is the first in the file.
+    [[nodiscard]] static std::vector<std::pair<const toml::key*, const toml::node*>> in_file_order(
+        const toml::table& t);
+
+    /// Throws "unknown key 'k' <where>; did you mean '...'?" at the key.
+    [[noreturn]] void unknown_key(const toml::key& k, const Scope& s,
+                                  std::initializer_list<std::string_view> known) const;
+
+    /// Calls visit(key, value) for each entry in file order; a key not in `known` is an error.
+    template <class Visit>
+    void for_each(const toml::table& t, const Scope& s,
+                  std::initializer_list<std::string_view> known, Visit&& visit) const {
+        for (const auto& [key, value] : in_file_order(t)) {
+            if (std::find(known.begin(), known.end(), key->str()) == known.end()) {
+                unknown_key(*key, s, known);
+            }
+            visit(*key, *value);
+        }
+    }
+
+private:
+    std::string file_;
+};
+
+}  // namespace exitance::scene::detail

@@ -1,0 +1,73 @@
+#pragma once
+/// The interface every shooting backend implements (DESIGN.md §3): the CPU reference here in
+/// solver/, the OpenGL one in gpu/. The progressive loop (solve.h) drives it.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "exitance/mesh/grid.h"
+#include "exitance/mesh/scene_mesh.h"
+
+namespace exitance::solver {
+
+/// One band's element data (DESIGN.md §1): per texel reflectance and self-emission.
+struct Band {
+    std::vector<double> rho;         ///< reflectance per texel, [0, 1)
+    std::vector<double> emission;    ///< E per texel (lm/m^2 or W/m^2), >= 0
+};
+
+/// An isotropic point source (luminaires are shot first, as points with no area).
+struct PointSource {
+    glm::dvec3 position{0.0};
+    double flux_lm = 0.0;
+};
+
+struct BackendOptions {
+    bool shadows = true;         ///< visibility tests (off: nothing occludes)
+    int shooter_samples = 4;     ///< visibility samples on a shooting patch (power of 4 used)
+    double near_factor = 100.0;  ///< exact form factor when r < near_factor * sqrt(A_s)
+};
+
+/// Flux of one shot (lm), summed in a fixed order so it does not depend on the thread count.
+struct ShotTally {
+    double shot_lm = 0.0;       ///< what left the shooter
+    double arrived_lm = 0.0;    ///< what texels received (virtual receivers excluded)
+    double absorbed_lm = 0.0;   ///< (1 - rho) * arrived
+    double reflected_lm = 0.0;  ///< rho * arrived: new unshot flux
+};
+
+/// Seconds spent in each stage over all shots.
+struct StageTimes {
+    double projection = 0.0;   ///< visibility
+    double form_factor = 0.0;  ///< per-receiver form factors and accumulation
+};
+
+class ShootingBackend {
+public:
+    virtual ~ShootingBackend() = default;
+    /// "cpu" or "gl".
+    [[nodiscard]] virtual std::string name() const = 0;
+    /// What it runs on, for summary.json ("2 threads, double", "llvmpipe ...").
+    [[nodiscard]] virtual std::string device() const = 0;
+    /// Takes the scene; unshot starts at the band's emission.
+    virtual void upload(const mesh::SceneMesh& mesh, const mesh::VirtualReceivers& receivers,
+                        const Band& band, const BackendOptions& options) = 0;
+    virtual ShotTally shoot_point(const PointSource& source) = 0;
+    /// The patch with the most unshot flux and that flux (lm); patch -1 when none has any.
+    virtual std::pair<int, double> select_shooter() = 0;
+    virtual ShotTally shoot_patch(int patch) = 0;
+    /// Total unshot flux (lm).
+    [[nodiscard]] virtual double unshot_lm() = 0;
+    /// Irradiance H (lux) per texel (mesh order) and per virtual receiver.
+    virtual void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) = 0;
+    [[nodiscard]] virtual StageTimes times() const = 0;
+};
+
+/// The double-precision CPU reference (Embree visibility, TBB over receivers).
+std::unique_ptr<ShootingBackend> make_cpu_backend();
+
+}  // namespace exitance::solver

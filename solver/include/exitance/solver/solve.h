@@ -1,0 +1,87 @@
+#pragma once
+/// Progressive-refinement shooting (Cohen, Chen, Wallace & Greenberg, SIGGRAPH 1988) over any
+/// ShootingBackend, with the energy accounting of SPEC.md.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "exitance/mesh/grid.h"
+#include "exitance/mesh/scene_mesh.h"
+#include "exitance/scene/case.h"
+#include "exitance/solver/backend.h"
+#include "exitance/solver/plan.h"
+
+namespace exitance::solver {
+
+struct Energy {
+    double emitted_lm = 0.0;
+    double absorbed_lm = 0.0;
+    double escaped_lm = 0.0;
+    double unshot_lm = 0.0;
+    /// |emitted - absorbed - escaped - unshot| / emitted (0 when nothing is emitted).
+    [[nodiscard]] double balance_error() const;
+};
+
+struct PatchResult {
+    double illuminance_lux = 0.0;  ///< area-weighted mean H of its texels
+    double exitance_lm_m2 = 0.0;   ///< area-weighted mean B = E + rho H
+    double incident_lm = 0.0;      ///< sum H A
+    double absorbed_lm = 0.0;      ///< sum (1 - rho) H A
+    double cv = 0.0;               ///< coefficient of variation of H over its texels
+};
+
+struct GridResult {
+    std::string name;
+    double spacing_m = 0.0;
+    std::vector<glm::dvec3> points;
+    std::vector<double> lux;
+    double avg_lux = 0.0, min_lux = 0.0, max_lux = 0.0, u0 = 0.0;
+};
+
+struct Solution {
+    std::vector<double> texel_H;        ///< irradiance per texel (lux)
+    std::vector<double> texel_B;        ///< exitance per texel (lm/m^2)
+    std::vector<PatchResult> patches;
+    std::vector<GridResult> grids;
+    std::vector<double> sensor_lux;     ///< Case::sensors order
+    Energy energy;
+    long long shots = 0;
+    bool converged = false;
+    double unshot_fraction = 0.0;       ///< unshot / emitted at the end
+    double patch_density_cv_p95 = 0.0;
+    StageTimes stage;
+    double direct_s = 0.0;              ///< wall time of the luminaire shots
+    double solve_s = 0.0;               ///< wall time of the patch shots
+    double gather_s = 0.0;              ///< reading back and reducing the results
+};
+
+struct SolveOptions {
+    double converge = 1e-3;
+    long long max_shots = 200000;
+    BackendOptions backend;
+};
+
+/// Called now and then during shooting: shots so far, unshot / emitted. Return false to stop.
+using Progress = std::function<bool(long long shots, double unshot_fraction)>;
+
+/// Runs the whole visible-band solve: luminaires first, then the patch with the most unshot
+/// flux until unshot <= converge * emitted or max_shots.
+Solution solve(const scene::Case& c, const mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
+               const EffectPlan& plan, ShootingBackend& backend, const SolveOptions& options,
+               const Progress& progress = {});
+
+/// Area-weighted mean illuminance over all regions named `name` (or under it: "room").
+double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name);
+
+/// Neumaier-compensated sum.
+class CompensatedSum {
+public:
+    void add(double x);
+    [[nodiscard]] double value() const { return sum_ + c_; }
+
+private:
+    double sum_ = 0.0, c_ = 0.0;
+};
+
+}  // namespace exitance::solver

@@ -1,0 +1,397 @@
+/// The CPU reference backend: double precision, Embree occlusion rays for visibility, TBB over
+/// receivers. Every sum runs patch by patch in a fixed order, so results do not depend on the
+/// number of threads. This is the yardstick the GPU backend is measured against.
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "exitance/solver/backend.h"
+#include "exitance/solver/form_factor.h"
+#include "exitance/solver/solve.h"
+
+namespace exitance::solver {
+namespace {
+
+using glm::dvec3;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Barycentric sample points on a triangle: centroids of the 4^level sub-triangles of
+/// repeated midpoint subdivision (stratified and deterministic).
+std::vector<dvec3> triangle_samples(int wanted) {
+    int level = 0;
+    while (std::pow(4.0, level + 1) <= wanted) ++level;
+    std::vector<std::array<dvec3, 3>> tris{{{dvec3(1, 0, 0), dvec3(0, 1, 0), dvec3(0, 0, 1)}}};
+    for (int l = 0; l < level; ++l) {
+        std::vector<std::array<dvec3, 3>> next;
+        for (const auto& t : tris) {
+            const dvec3 a = 0.5 * (t[0] + t[1]), b = 0.5 * (t[1] + t[2]), c = 0.5 * (t[2] + t[0]);
+            next.push_back({t[0], a, c});
+            next.push_back({a, t[1], b});
+            next.push_back({c, b, t[2]});
+            next.push_back({a, b, c});
+        }
+        tris.swap(next);
+    }
+    std::vector<dvec3> out;
+    for (const auto& t : tris) out.push_back((t[0] + t[1] + t[2]) / 3.0);
+    return out;
+}
+
+/// Gauss-Legendre points on [0, 1] (2-point rule: exact for cubics).
+constexpr double kGauss2[2] = {0.5 - 0.28867513459481287, 0.5 + 0.28867513459481287};
+/// Beside the shooter: subdivide a texel up to 2^5 per axis, until the 2 x 2 Gauss rule and
+/// the centre value agree to 1e-4 (F itself is at most 1).
+constexpr int kNearDepth = 5;
+constexpr double kNearTolerance = 1e-4;
+
+class CpuBackend final : public ShootingBackend {
+public:
+    CpuBackend() {
+        device_ = rtcNewDevice("verbose=0");
+        if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
+    }
+    ~CpuBackend() override {
+        if (scene_) rtcReleaseScene(scene_);
+        rtcReleaseDevice(device_);
+    }
+    CpuBackend(const CpuBackend&) = delete;
+    CpuBackend& operator=(const CpuBackend&) = delete;
+
+    [[nodiscard]] std::string name() const override { return "cpu"; }
+    [[nodiscard]] std::string device() const override {
+        return fmt::format("CPU reference, double precision, {} threads (Embree, TBB)",
+                           tbb::this_task_arena::max_concurrency());
+    }
+
+    void upload(const mesh::SceneMesh& mesh, const mesh::VirtualReceivers& receivers,
+                const Band& band, const BackendOptions& options) override {
+        m_ = &mesh;
+        recv_ = receivers;
+        band_ = band;
+        opt_ = options;
+        const std::size_t nt = mesh.texels.size();
+        H_.assign(nt, 0.0);
+        unshot_B_ = band.emission;
+        F_.assign(nt, 0.0);
+        vH_.assign(recv_.size(), 0.0);
+        vF_.assign(recv_.size(), 0.0);
+        const std::size_t np = mesh.patches.size();
+        patch_unshot_.assign(np, 0.0);
+        arrived_.assign(np, 0.0);
+        absorbed_.assign(np, 0.0);
+        reflected_.assign(np, 0.0);
+        for (std::size_t p = 0; p < np; ++p) {
+            CompensatedSum s;
+            for_texels(p, [&](std::size_t t) { s.add(unshot_B_[t] * mesh.texels.area_m2[t]); });
+            patch_unshot_[p] = s.value();
+        }
+        texel_normal_.resize(nt);
+        cell_size_.resize(nt);
+        for (std::size_t t = 0; t < nt; ++t) {
+            const mesh::Region& r = mesh.regions[static_cast<std::size_t>(mesh.texels.region[t])];
+            texel_normal_[t] = r.normal;
+            const mesh::Chart& ch = mesh.charts[static_cast<std::size_t>(r.chart)];
+            cell_size_[t] = glm::length(ch.du + ch.dv);
+        }
+        samples_ = triangle_samples(options.shooter_samples);
+        diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
+        offset_ = 1e-7 * diameter_;
+        build_embree();
+    }
+
+    ShotTally shoot_point(const PointSource& src) override {
+        const mesh::SceneMesh& m = *m_;
+        const double intensity = src.flux_lm / (4.0 * kPi);  // cd
+        auto t0 = std::chrono::steady_clock::now();
+        // Flux over each texel = I x the solid angle of its cell, scaled by the clipped share:
+        // integrating over the solid angle (not sampling the centre) keeps a source 1 mm from a
+        // wall from creating energy.
+        parallel_patches([&](std::size_t p) {
+            for_texels(p, [&](std::size_t t) {
+                const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+                const mesh::Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
+                const dvec3 corner = ch.origin + double(m.texels.i[t]) * ch.du +
+                                     double(m.texels.j[t]) * ch.dv;
+                const bool front = glm::dot(src.position - corner, r.normal) > 0.0;
+                const double omega =
+                    front ? solid_angle_parallelogram(src.position, corner, ch.du, ch.dv) : 0.0;
+                F_[t] = intensity * omega / glm::length(glm::cross(ch.du, ch.dv));
+            });
+        });
+        tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
+            const dvec3 d = src.position - recv_.position[k];
+            const double d2 = glm::dot(d, d);
+            const double cos_r = std::max(0.0, glm::dot(recv_.normal[k], d) / std::sqrt(d2));
+            vF_[k] = intensity * cos_r / d2;
+        });
+        times_.form_factor += seconds_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        const dvec3 target[1] = {src.position};
+        ShotTally tally = accumulate(target, 1, /*target_is_surface=*/false);
+        tally.shot_lm = src.flux_lm;
+        times_.projection += seconds_since(t0);
+        return tally;
+    }
+
+    std::pair<int, double> select_shooter() override {
+        int best = -1;
+        double flux = 0.0;
+        for (std::size_t p = 0; p < patch_unshot_.size(); ++p) {
+            if (patch_unshot_[p] > flux) {
+                flux = patch_unshot_[p];
+                best = static_cast<int>(p);
+            }
+        }
+        return {best, flux};
+    }
+
+    ShotTally shoot_patch(int patch) override {
+        const mesh::SceneMesh& m = *m_;
+        const mesh::Patch& s = m.patches[static_cast<std::size_t>(patch)];
+        const double phi = patch_unshot_[static_cast<std::size_t>(patch)];
+        // The patch's flux leaves its triangle: exitance over the triangle's own area.
+        const double dB = phi / s.shape_area_m2;
+        for_texels(static_cast<std::size_t>(patch), [&](std::size_t t) { unshot_B_[t] = 0.0; });
+        patch_unshot_[static_cast<std::size_t>(patch)] = 0.0;
+
+        auto t0 = std::chrono::steady_clock::now();
+        const double nf = opt_.near_factor;
+        parallel_patches([&](std::size_t q) {
+            const mesh::Patch& rq = m.patches[q];
+            // Cull patches wholly behind the shooter's plane (its own region included).
+            bool any_front = false;
+            for (const auto& v : rq.p) any_front |= glm::dot(v - s.centroid, s.normal) > offset_;
+            for_texels(q, [&](std::size_t t) {
+                const dvec3& r = m.texels.position[t];
+                const bool front = any_front && glm::dot(r - s.centroid, s.normal) > offset_;
+                F_[t] = front ? dB * texel_form_factor(t, s, nf) : 0.0;
+            });
+        });
+        tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
+            const dvec3& r = recv_.position[k];
+            const bool front = glm::dot(r - s.centroid, s.normal) > offset_;
+            vF_[k] = front ? dB * form_factor(r, recv_.normal[k], s.p, 3, s.centroid, s.normal,
+                                              s.shape_area_m2, nf)
+                           : 0.0;
+        });
+        times_.form_factor += seconds_since(t0);
+
+        t0 = std::chrono::steady_clock::now();
+        std::vector<dvec3> targets(samples_.size());
+        for (std::size_t k = 0; k < samples_.size(); ++k) {
+            targets[k] = samples_[k].x * s.p[0] + samples_[k].y * s.p[1] + samples_[k].z * s.p[2];
+        }
+        ShotTally tally = accumulate(targets.data(), static_cast<int>(targets.size()), true);
+        tally.shot_lm = phi;
+        times_.projection += seconds_since(t0);
+        return tally;
+    }
+
+    [[nodiscard]] double unshot_lm() override {
+        CompensatedSum s;
+        for (double u : patch_unshot_) s.add(u);
+        return s.value();
+    }
+
+    void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
+        texel_H = H_;
+        virtual_H = vH_;
+    }
+
+    [[nodiscard]] StageTimes times() const override { return times_; }
+
+private:
+    template <class Fn>
+    void for_texels(std::size_t patch, Fn&& fn) const {
+        const mesh::Patch& p = m_->patches[patch];
+        for (int k = 0; k < p.texel_count; ++k) fn(static_cast<std::size_t>(p.first_texel + k));
+    }
+
+    template <class Fn>
+    void parallel_patches(Fn&& fn) const {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_->patches.size(), 8),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t p = range.begin(); p != range.end(); ++p) fn(p);
+                          });
+    }
+
+    /// Form factor from texel t to shooting patch s, averaged over the texel: what the texel
+    /// receives is the integral of F over its area, and the centre value alone misjudges it,
+    /// which shows as energy appearing or vanishing in a closed room (the receivers' sum of
+    /// A F must equal the shooter's area). Whole cells use a 2 x 2 Gauss rule, and beside the
+    /// shooter (where F varies steeply, log-singular along a shared edge) adaptive subdivision;
+    /// cells clipped by the region's boundary keep their centroid. Measured on a 4 x 4 x 3 m
+    /// box at 0.1 m texels, 0.5 m patches, over every patch as shooter: the mean |closure
+    /// error| per shot falls from 4.4e-3 (centroid) to 3.7e-6, its mean from 7.9e-5 to -3.2e-6;
+    /// an 8 x 8 midpoint rule beside the shooter still left 1.0e-4 along shared edges.
+    [[nodiscard]] double texel_form_factor(std::size_t t, const mesh::Patch& s, double nf) const {
+        const mesh::SceneMesh& m = *m_;
+        const dvec3& r = m.texels.position[t];
+        const dvec3& n = texel_normal_[t];
+        if (m.texels.cell_fraction[t] < 1.0 - 1e-9) {
+            return form_factor(r, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, nf);
+        }
+        const mesh::Region& reg = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+        const mesh::Chart& ch = m.charts[static_cast<std::size_t>(reg.chart)];
+        const dvec3 corner = ch.origin + double(m.texels.i[t]) * ch.du + double(m.texels.j[t]) * ch.dv;
+        const dvec3 d = r - s.centroid;
+        const double reach = std::sqrt(s.shape_area_m2) + cell_size_[t];
+        if (glm::dot(d, d) < reach * reach) {
+            return adaptive_form_factor(corner, ch.du, ch.dv, n, s, kNearDepth);
+        }
+        double sum = 0.0;
+        for (double ga : kGauss2) {
+            for (double gb : kGauss2) {
+                const dvec3 q = corner + ga * ch.du + gb * ch.dv;
+                sum += form_factor(q, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, nf);
+            }
+        }
+        return 0.25 * sum;
+    }
+
+    /// Mean exact form factor over the cell corner + [0,1] du + [0,1] dv: 2 x 2 Gauss, split
+    /// in four where it disagrees with the centre value by more than kNearTolerance.
+    [[nodiscard]] static double adaptive_form_factor(const dvec3& corner, const dvec3& du,
+                                                     const dvec3& dv, const dvec3& n,
+                                                     const mesh::Patch& s, int depth) {
+        double gauss = 0.0;
+        for (double ga : kGauss2) {
+            for (double gb : kGauss2) gauss += form_factor_exact(corner + ga * du + gb * dv, n, s.p, 3);
+        }
+        gauss *= 0.25;
+        const double centre = form_factor_exact(corner + 0.5 * du + 0.5 * dv, n, s.p, 3);
+        if (depth == 0 || std::abs(gauss - centre) <= kNearTolerance) return gauss;
+        double sum = 0.0;
+        for (int a = 0; a < 2; ++a) {
+            for (int b = 0; b < 2; ++b) {
+                sum += adaptive_form_factor(corner + (0.5 * a) * du + (0.5 * b) * dv, 0.5 * du,
+                                            0.5 * dv, n, s, depth - 1);
+            }
+        }
+        return 0.25 * sum;
+    }
+
+    /// Fraction of `targets` visible from point o with normal n.
+    double visibility(const dvec3& o, const dvec3& n, const dvec3* targets, int count,
+                      bool target_is_surface) const {
+        if (!opt_.shadows) return 1.0;
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        const dvec3 org = o + offset_ * n;
+        int seen = 0;
+        for (int k = 0; k < count; ++k) {
+            const dvec3 dir = targets[k] - org;
+            const double len = glm::length(dir);
+            RTCRay ray{};
+            ray.org_x = float(org.x), ray.org_y = float(org.y), ray.org_z = float(org.z);
+            ray.dir_x = float(dir.x), ray.dir_y = float(dir.y), ray.dir_z = float(dir.z);
+            ray.tnear = 0.0f;
+            // Stop short of a target on a surface so the shooter itself does not occlude.
+            ray.tfar = float(target_is_surface ? 1.0 - 1e-4 - 4.0 * offset_ / len : 1.0);
+            ray.mask = 0xFFFFFFFFu;
+            ray.flags = 0;
+            ray.time = 0.0f;
+            rtcOccluded1(scene_, &context, &ray);
+            seen += ray.tfar >= 0.0f ? 1 : 0;
+        }
+        return double(seen) / double(count);
+    }
+
+    /// Applies visibility to the form factors in F_ (irradiance already scaled by the
+    /// shooter), accumulates H and unshot, and tallies flux patch by patch.
+    ShotTally accumulate(const dvec3* targets, int count, bool target_is_surface) {
+        const mesh::SceneMesh& m = *m_;
+        parallel_patches([&](std::size_t q) {
+            CompensatedSum arrived, absorbed, reflected;
+            for_texels(q, [&](std::size_t t) {
+                if (F_[t] <= 0.0) return;
+                const double dH = F_[t] * visibility(m.texels.position[t], texel_normal_[t],
+                                                     targets, count, target_is_surface);
+                const double a = m.texels.area_m2[t];
+                H_[t] += dH;
+                unshot_B_[t] += band_.rho[t] * dH;
+                arrived.add(dH * a);
+                absorbed.add((1.0 - band_.rho[t]) * dH * a);
+                reflected.add(band_.rho[t] * dH * a);
+            });
+            arrived_[q] = arrived.value();
+            absorbed_[q] = absorbed.value();
+            reflected_[q] = reflected.value();
+            patch_unshot_[q] += reflected.value();
+        });
+        tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
+            if (vF_[k] <= 0.0) return;
+            vH_[k] += vF_[k] * visibility(recv_.position[k], recv_.normal[k], targets, count,
+                                          target_is_surface);
+        });
+        CompensatedSum arrived, absorbed, reflected;
+        for (std::size_t q = 0; q < arrived_.size(); ++q) {
+            arrived.add(arrived_[q]);
+            absorbed.add(absorbed_[q]);
+            reflected.add(reflected_[q]);
+        }
+        ShotTally tally;
+        tally.arrived_lm = arrived.value();
+        tally.absorbed_lm = absorbed.value();
+        tally.reflected_lm = reflected.value();
+        return tally;
+    }
+
+    void build_embree() {
+        if (scene_) rtcReleaseScene(scene_);
+        scene_ = rtcNewScene(device_);
+        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+        rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+        const mesh::Occluders& occ = m_->occluders;
+        const std::size_t ntri = occ.region.size();
+        if (ntri > 0) {
+            RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+                geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                occ.vertices.size()));
+            for (std::size_t k = 0; k < occ.vertices.size(); ++k) {
+                v[3 * k] = occ.vertices[k].x;
+                v[3 * k + 1] = occ.vertices[k].y;
+                v[3 * k + 2] = occ.vertices[k].z;
+            }
+            auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+                geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), ntri));
+            for (std::size_t k = 0; k < 3 * ntri; ++k) idx[k] = occ.indices[k];
+            rtcCommitGeometry(geom);
+            rtcAttachGeometry(scene_, geom);
+            rtcReleaseGeometry(geom);
+        }
+        rtcCommitScene(scene_);
+    }
+
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    const mesh::SceneMesh* m_ = nullptr;
+    mesh::VirtualReceivers recv_;
+    Band band_;
+    BackendOptions opt_;
+    std::vector<double> H_, unshot_B_, F_, vH_, vF_;
+    std::vector<double> patch_unshot_, arrived_, absorbed_, reflected_;
+    std::vector<dvec3> texel_normal_, samples_;
+    std::vector<double> cell_size_;  ///< cell diagonal per texel
+    double diameter_ = 1.0, offset_ = 1e-7;
+    StageTimes times_;
+};
+
+}  // namespace
+
+std::unique_ptr<ShootingBackend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+
+}  // namespace exitance::solver

@@ -1,0 +1,102 @@
+/// Effect planning: simulate only what a scene can show (DESIGN.md §8).
+
+#include "exitance/solver/plan.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+namespace exitance::solver {
+namespace {
+
+EffectDecision decide(scene::EffectMode mode, bool needed, std::string why) {
+    switch (mode) {
+        case scene::EffectMode::on: return {true, "forced on in [effects]"};
+        case scene::EffectMode::off: return {false, "forced off in [effects]"};
+        case scene::EffectMode::automatic: break;
+    }
+    return {needed, std::move(why)};
+}
+
+/// Nothing can occlude when every region, luminaire and virtual receiver lies on or in front
+/// of every region's plane: a convex arrangement such as an empty box or facing plates.
+bool can_occlude(const scene::Case& c, const mesh::SceneMesh& m) {
+    const double eps = 1e-9 * std::max(1.0, glm::length(m.bounds_max - m.bounds_min));
+    std::vector<glm::dvec3> points;
+    for (const auto& v : m.occluders.vertices) points.emplace_back(v);
+    for (const auto& l : c.luminaire_instances()) points.push_back(l.position);
+    for (const auto& s : c.sensors) points.push_back(s.position);
+    for (const auto& g : c.grids) {
+        // A grid lies over its face, raised by height_m: its face's plane moved along the
+        // normal; test the raised face corners.
+        for (int r : mesh::find_regions(m, g.over)) {
+            const mesh::Region& reg = m.regions[static_cast<std::size_t>(r)];
+            for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
+                if (m.occluders.region[t] != r) continue;
+                for (int q = 0; q < 3; ++q) {
+                    points.push_back(glm::dvec3(m.occluders.vertices[m.occluders.indices[3 * t + q]]) +
+                                     g.height_m * reg.normal);
+                }
+            }
+        }
+    }
+    for (const mesh::Region& r : m.regions) {
+        for (const auto& p : points) {
+            if (glm::dot(p - r.origin, r.normal) < -eps) return true;
+        }
+    }
+    return false;
+}
+
+}  // namespace
+
+EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
+    EffectPlan plan;
+    const std::size_t lums = c.luminaire_instances().size();
+    std::size_t emitters = 0;
+    std::vector<std::string> seen;
+    for (const mesh::Region& r : m.regions) {
+        if (r.bc.exitance_lm_m2 > 0.0 && std::find(seen.begin(), seen.end(), r.name) == seen.end()) {
+            seen.push_back(r.name);
+            ++emitters;
+        }
+    }
+    std::string why;
+    if (lums > 0) why = fmt::format("{} luminaire{}", lums, lums == 1 ? "" : "s");
+    if (emitters > 0) {
+        why += fmt::format("{}{} self-luminous surface{}", why.empty() ? "" : ", ", emitters,
+                           emitters == 1 ? "" : "s");
+    }
+    if (why.empty()) why = "no luminaire or self-luminous surface";
+    plan.direct = decide(c.effects.direct, lums + emitters > 0, why);
+
+    const bool occlude = can_occlude(c, m);
+    plan.shadows = decide(c.effects.shadows, occlude,
+                          occlude ? "surfaces can occlude one another"
+                                  : "convex arrangement: nothing can occlude");
+
+    double rho_max = 0.0;
+    for (const mesh::Region& r : m.regions) {
+        rho_max = std::max(rho_max, c.materials[static_cast<std::size_t>(r.material)].reflectance);
+    }
+    plan.interreflection =
+        decide(c.effects.interreflection, rho_max > 0.0,
+               rho_max > 0.0 ? fmt::format("max reflectance {:.3g}", rho_max)
+                             : std::string("every reflectance is 0"));
+
+    if (c.effects.thermal == scene::EffectMode::on) {
+        throw scene::InputError(c.effects.loc, "effects.thermal = \"on\": the thermal band is "
+                                               "not part of this version");
+    }
+    bool thermal_bc = false;
+    for (const mesh::Region& r : m.regions) {
+        thermal_bc = thermal_bc || r.bc.temperature_K || r.bc.heat_flux_W_m2;
+    }
+    plan.thermal = {false, thermal_bc ? "temperatures or heat fluxes given, but the thermal band "
+                                        "is not part of this version: ignored"
+                                      : "no temperature or heat flux given"};
+    return plan;
+}
+
+}  // namespace exitance::solver

@@ -1,0 +1,163 @@
+/// The progressive loop and the reduction of backend results into what reports need.
+
+#include "exitance/solver/solve.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace exitance::solver {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan& plan) {
+    Band band;
+    const std::size_t n = m.texels.size();
+    band.rho.resize(n);
+    band.emission.resize(n);
+    for (std::size_t t = 0; t < n; ++t) {
+        const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+        const scene::Material& mat = c.materials[static_cast<std::size_t>(r.material)];
+        band.rho[t] = plan.interreflection.on ? mat.reflectance : 0.0;
+        band.emission[t] = plan.direct.on ? r.bc.exitance_lm_m2 : 0.0;
+    }
+    return band;
+}
+
+}  // namespace
+
+void CompensatedSum::add(double x) {
+    const double t = sum_ + x;
+    c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
+    sum_ = t;
+}
+
+double Energy::balance_error() const {
+    if (emitted_lm <= 0.0) return 0.0;
+    return std::abs(emitted_lm - absorbed_lm - escaped_lm - unshot_lm) / emitted_lm;
+}
+
+Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
+               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
+               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
+    Solution s;
+    const Band band = make_band(c, m, plan);
+    const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
+    BackendOptions bo = options.backend;
+    bo.shadows = plan.shadows.on;
+    backend.upload(m, receivers, band, bo);
+
+    CompensatedSum emitted, absorbed, escaped;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        emitted.add(band.emission[t] * m.texels.area_m2[t]);
+    }
+    const auto tally = [&](const ShotTally& st) {
+        absorbed.add(st.absorbed_lm);
+        escaped.add(st.shot_lm - st.arrived_lm);
+        ++s.shots;
+    };
+
+    auto t0 = std::chrono::steady_clock::now();
+    if (plan.direct.on) {
+        for (const scene::LuminaireInstance& l : c.luminaire_instances()) {
+            emitted.add(l.flux_lm);
+            tally(backend.shoot_point({l.position, l.flux_lm}));
+        }
+    }
+    s.direct_s = seconds_since(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    const double total = emitted.value();
+    const double target = options.converge * total;
+    double unshot = backend.unshot_lm();
+    while (unshot > target && s.shots < options.max_shots) {
+        const auto [patch, flux] = backend.select_shooter();
+        if (patch < 0 || flux <= 0.0) break;
+        tally(backend.shoot_patch(patch));
+        unshot = backend.unshot_lm();
+        if (progress && s.shots % 16 == 0 && !progress(s.shots, total > 0 ? unshot / total : 0.0)) {
+            break;
+        }
+    }
+    s.solve_s = seconds_since(t0);
+    s.converged = unshot <= target;
+    s.energy = {total, absorbed.value(), escaped.value(), unshot};
+    s.unshot_fraction = total > 0.0 ? unshot / total : 0.0;
+    s.stage = backend.times();
+
+    // Gather: per-texel results into patches, grids and sensors.
+    t0 = std::chrono::steady_clock::now();
+    std::vector<double> virtual_H;
+    backend.read_irradiance(s.texel_H, virtual_H);
+    const std::size_t nt = m.texels.size();
+    s.texel_B.resize(nt);
+    for (std::size_t t = 0; t < nt; ++t) {
+        s.texel_B[t] = band.emission[t] + band.rho[t] * s.texel_H[t];
+    }
+    s.patches.resize(m.patches.size());
+    std::vector<double> cvs;
+    cvs.reserve(m.patches.size());
+    for (std::size_t p = 0; p < m.patches.size(); ++p) {
+        const mesh::Patch& pa = m.patches[p];
+        CompensatedSum ha, ba, aa, h2a;
+        for (int k = 0; k < pa.texel_count; ++k) {
+            const std::size_t t = static_cast<std::size_t>(pa.first_texel + k);
+            const double a = m.texels.area_m2[t], h = s.texel_H[t];
+            ha.add(h * a);
+            ba.add(s.texel_B[t] * a);
+            aa.add((1.0 - band.rho[t]) * h * a);
+            h2a.add(h * h * a);
+        }
+        PatchResult& r = s.patches[p];
+        r.incident_lm = ha.value();
+        r.absorbed_lm = aa.value();
+        r.illuminance_lux = ha.value() / pa.area_m2;
+        r.exitance_lm_m2 = ba.value() / pa.area_m2;
+        const double var = std::max(0.0, h2a.value() / pa.area_m2 -
+                                             r.illuminance_lux * r.illuminance_lux);
+        r.cv = r.illuminance_lux > 0.0 ? std::sqrt(var) / r.illuminance_lux : 0.0;
+        cvs.push_back(r.cv);
+    }
+    if (!cvs.empty()) {
+        std::sort(cvs.begin(), cvs.end());
+        const std::size_t k = std::min(cvs.size() - 1,
+                                       static_cast<std::size_t>(std::ceil(0.95 * cvs.size())) - 1);
+        s.patch_density_cv_p95 = cvs[k];
+    }
+    for (std::size_t g = 0; g < grids.size(); ++g) {
+        GridResult gr;
+        gr.name = grids[g].name;
+        gr.spacing_m = grids[g].spacing_m;
+        gr.points = grids[g].points;
+        const auto first = static_cast<std::size_t>(receivers.grid_first[g]);
+        gr.lux.assign(virtual_H.begin() + first, virtual_H.begin() + first + gr.points.size());
+        CompensatedSum sum;
+        for (double e : gr.lux) sum.add(e);
+        gr.avg_lux = sum.value() / static_cast<double>(gr.lux.size());
+        gr.min_lux = *std::min_element(gr.lux.begin(), gr.lux.end());
+        gr.max_lux = *std::max_element(gr.lux.begin(), gr.lux.end());
+        gr.u0 = gr.avg_lux > 0.0 ? gr.min_lux / gr.avg_lux : 0.0;
+        s.grids.push_back(std::move(gr));
+    }
+    s.sensor_lux.assign(virtual_H.begin() + receivers.sensor_first, virtual_H.end());
+    s.gather_s = seconds_since(t0);
+    return s;
+}
+
+double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name) {
+    const std::vector<int> regions = mesh::find_regions(m, name);
+    CompensatedSum ha, area;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        if (std::find(regions.begin(), regions.end(), m.texels.region[t]) == regions.end()) {
+            continue;
+        }
+        ha.add(s.texel_H[t] * m.texels.area_m2[t]);
+        area.add(m.texels.area_m2[t]);
+    }
+    return area.value() > 0.0 ? ha.value() / area.value() : 0.0;
+}
+
+}  // namespace exitance::solver

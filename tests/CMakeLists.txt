@@ -1,0 +1,18 @@
+# One GoogleTest executable per module; labels: fast, slow, gl.
+function(exitance_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main exitance_warnings)
+  target_compile_definitions(${name} PRIVATE
+    EXITANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EXITANCE_BINARY="$<TARGET_FILE:exitance>")
+  if(NOT T_LABEL)
+    set(T_LABEL fast)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(scene)
+add_subdirectory(mesh)
+add_subdirectory(solver)
+add_subdirectory(app)

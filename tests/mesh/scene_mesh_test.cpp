@@ -1,0 +1,217 @@
+// Regions, CGAL patches and texel charts: areas that sum exactly, patch sizes, orientation,
+// holes, two-sided surfaces, mesh files, grids and the texel-count guard.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "exitance/mesh/grid.h"
+#include "exitance/mesh/scene_mesh.h"
+
+namespace exitance::mesh {
+namespace {
+
+using glm::dvec3;
+
+scene::Case one_material() {
+    scene::Case c;
+    c.name = "t";
+    c.path = "t.toml";
+    scene::Material m;
+    m.name = "paint";
+    m.reflectance = 0.5;
+    c.materials.push_back(m);
+    return c;
+}
+
+MeshSettings settings(double texel, double patch) {
+    MeshSettings s;
+    s.texel_size_m = texel;
+    s.patch_size_m = patch;
+    return s;
+}
+
+double texel_area(const SceneMesh& m, int region) {
+    double a = 0;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        if (m.texels.region[t] == region) a += m.texels.area_m2[t];
+    }
+    return a;
+}
+
+TEST(SceneMesh, BoxFacesPointInwardAndTexelAreasSumExactly) {
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = "room";
+    s.kind = scene::ShapeKind::box;
+    s.box_min = {0, 0, 0};
+    s.box_max = {6, 4, 3};
+    s.material = 0;
+    c.surfaces.push_back(s);
+    // 0.07 m does not divide the sides: charts adapt their cell size to tile each face.
+    const SceneMesh m = build_scene_mesh(c, settings(0.07, 0.5));
+    ASSERT_EQ(m.regions.size(), 6u);
+    const dvec3 centre(3, 2, 1.5);
+    for (std::size_t r = 0; r < m.regions.size(); ++r) {
+        const Region& reg = m.regions[r];
+        EXPECT_GT(glm::dot(centre - reg.origin, reg.normal), 0.0) << reg.name;
+        EXPECT_NEAR(texel_area(m, int(r)), reg.area_m2, 1e-12 * reg.area_m2) << reg.name;
+    }
+    EXPECT_EQ(m.regions[0].name, "room/floor");
+    EXPECT_NEAR(m.regions[0].area_m2, 24.0, 1e-12);
+    EXPECT_NEAR(m.total_area_m2, 2 * (24.0 + 18.0 + 12.0), 1e-10);
+    // Patches: every edge within patch_size_m, texel areas per patch add up to the total.
+    double patch_sum = 0;
+    for (const Patch& p : m.patches) {
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_LE(glm::length(p.p[(k + 1) % 3] - p.p[k]), 0.5 + 1e-9);
+        }
+        EXPECT_NEAR(glm::dot(glm::cross(p.p[1] - p.p[0], p.p[2] - p.p[0]), p.normal),
+                    2 * p.shape_area_m2, 1e-12) << "counter-clockwise from the front";
+        patch_sum += p.area_m2;
+    }
+    EXPECT_NEAR(patch_sum, m.total_area_m2, 1e-10);
+}
+
+TEST(SceneMesh, PolygonWithHoleLosesTheHoleArea) {
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = "partition";
+    s.kind = scene::ShapeKind::polygon;
+    s.polygon = {{3, 0, 0}, {3, 2, 0}, {3, 2, 2}, {3, 0, 2}};
+    s.holes = {{{3, 0.5, 0.5}, {3, 0.5, 1.5}, {3, 1.5, 1.5}, {3, 1.5, 0.5}}};
+    s.material = 0;
+    c.surfaces.push_back(s);
+    const SceneMesh m = build_scene_mesh(c, settings(0.05, 0.3));
+    ASSERT_EQ(m.regions.size(), 1u);
+    EXPECT_NEAR(m.regions[0].area_m2, 4.0 - 1.0, 1e-12);
+    EXPECT_NEAR(texel_area(m, 0), 3.0, 1e-12);
+    // u x v of the polygon's first edges: counter-clockwise seen from +x.
+    EXPECT_NEAR(m.regions[0].normal.x, 1.0, 1e-12);
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        const dvec3 p = m.texels.position[t];
+        const bool in_hole = p.y > 0.5 && p.y < 1.5 && p.z > 0.5 && p.z < 1.5;
+        EXPECT_FALSE(in_hole) << "texel centroid in the hole";
+    }
+}
+
+TEST(SceneMesh, TwoSidedSurfaceGetsTwoOppositeRegions) {
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = "desk";
+    s.kind = scene::ShapeKind::rectangle;
+    s.origin = {1, 1, 0.75};
+    s.u = {1.6, 0, 0};
+    s.v = {0, 0.8, 0};
+    s.two_sided = true;
+    s.material = 0;
+    c.surfaces.push_back(s);
+    const SceneMesh m = build_scene_mesh(c, settings(0.1, 0.4));
+    ASSERT_EQ(m.regions.size(), 2u);
+    EXPECT_FALSE(m.regions[0].back);
+    EXPECT_TRUE(m.regions[1].back);
+    EXPECT_NEAR(m.regions[0].normal.z, 1.0, 1e-12);
+    EXPECT_NEAR(m.regions[1].normal.z, -1.0, 1e-12);
+    EXPECT_NEAR(texel_area(m, 1), 1.28, 1e-12);
+    // The geometry occludes once, not twice.
+    EXPECT_EQ(m.occluders.region.size(), static_cast<std::size_t>(m.regions[0].patch_count));
+}
+
+TEST(SceneMesh, ObjGroupsBecomePlanarRegionsWithTheirOwnNames) {
+    const auto dir = std::filesystem::temp_directory_path() / "exitance-scene-mesh-test";
+    std::filesystem::create_directories(dir);
+    // A unit cube without its bottom, outward faces, two groups; the top is split in two
+    // triangles that must merge into one planar region.
+    std::ofstream(dir / "cube.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                       "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                       "g sides\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"
+                                       "g top\nf 5 6 7\nf 5 7 8\n";
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = "cab";
+    s.kind = scene::ShapeKind::mesh;
+    s.mesh_path = dir / "cube.obj";
+    s.material = 0;
+    c.surfaces.push_back(s);
+    const SceneMesh m = build_scene_mesh(c, settings(0.1, 0.5));
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(m.regions.size(), 5u);
+    int top = 0, sides = 0;
+    for (std::size_t r = 0; r < m.regions.size(); ++r) {
+        const Region& reg = m.regions[r];
+        EXPECT_NEAR(reg.area_m2, 1.0, 1e-12) << reg.name;
+        EXPECT_NEAR(texel_area(m, int(r)), 1.0, 1e-12) << reg.name;
+        if (reg.name == "cab/top") {
+            ++top;
+            EXPECT_NEAR(reg.normal.z, 1.0, 1e-12);
+        }
+        if (reg.name == "cab/sides") {
+            ++sides;
+            EXPECT_NEAR(glm::dot(reg.normal, (reg.origin - dvec3(0.5, 0.5, 0.5))), 0.5, 1e-9)
+                << "outward";
+        }
+    }
+    EXPECT_EQ(top, 1);
+    EXPECT_EQ(sides, 4);
+}
+
+TEST(SceneMesh, TexelGuardRefusesBeforeAllocating) {
+    scene::Case c = one_material();
+    c.solver.loc = {"big.toml", 3, 1};
+    scene::Surface s;
+    s.name = "hall";
+    s.kind = scene::ShapeKind::box;
+    s.box_min = {0, 0, 0};
+    s.box_max = {40, 40, 10};
+    s.material = 0;
+    c.surfaces.push_back(s);
+    MeshSettings ms = settings(0.01, 0.5);
+    ms.max_texels = 1000000;
+    try {
+        build_scene_mesh(c, ms);
+        FAIL() << "expected an InputError";
+    } catch (const scene::InputError& e) {
+        // 2 (1600 + 400 + 400) m2 / 1e-4 m2 = 48 000 000 texels.
+        EXPECT_STREQ(e.what(),
+                     "big.toml:3:1: error: texel_size_m = 0.01 needs up to 48000000 texels, more "
+                     "than the 1000000 this machine's memory allows; raise texel_size_m");
+    }
+}
+
+TEST(Grid, En12464SpacingAndCellCentres) {
+    // p = 0.2 * 5^log10(d): d = 10 m -> 1 m; d = 1 m -> 0.2 m.
+    EXPECT_NEAR(en12464_spacing(10.0), 1.0, 1e-12);
+    EXPECT_NEAR(en12464_spacing(1.0), 0.2, 1e-12);
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = "room";
+    s.kind = scene::ShapeKind::box;
+    s.box_min = {0, 0, 0};
+    s.box_max = {4, 4, 3};
+    s.material = 0;
+    c.surfaces.push_back(s);
+    scene::Grid g;
+    g.name = "wp";
+    g.over = "room/floor";
+    g.height_m = 0.8;
+    g.border_m = 0.25;
+    g.spacing_m = 0.5;
+    c.grids.push_back(g);
+    const SceneMesh m = build_scene_mesh(c, settings(0.2, 1.0));
+    const auto grids = build_grids(c, m);
+    ASSERT_EQ(grids.size(), 1u);
+    ASSERT_EQ(grids[0].points.size(), 49u);
+    double lo = 10, hi = -10;
+    for (const auto& p : grids[0].points) {
+        EXPECT_NEAR(p.z, 0.8, 1e-12);
+        lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    }
+    EXPECT_NEAR(lo, 0.5, 1e-12);
+    EXPECT_NEAR(hi, 3.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace exitance::mesh

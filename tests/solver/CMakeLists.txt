@@ -1,0 +1,1 @@
+exitance_test(solver_test SOURCES form_factor_test.cpp shooting_test.cpp LIBS exitance::solver TBB::tbb)

@@ -1,0 +1,199 @@
+// The CPU reference backend on meshed scenes: closure, reciprocity, energy balance in a closed
+// non-convex room, and results that do not depend on the thread count.
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "exitance/mesh/grid.h"
+#include "exitance/mesh/scene_mesh.h"
+#include "exitance/solver/form_factor.h"
+#include "exitance/solver/solve.h"
+
+namespace exitance {
+namespace {
+
+using glm::dvec3;
+
+scene::Case base_case(double rho) {
+    scene::Case c;
+    c.name = "test";
+    c.path = "test.toml";
+    scene::Material m;
+    m.name = "grey";
+    m.reflectance = rho;
+    m.reflectance_rgb = dvec3(rho);
+    c.materials.push_back(m);
+    return c;
+}
+
+scene::Surface box(const std::string& name, dvec3 lo, dvec3 hi) {
+    scene::Surface s;
+    s.name = name;
+    s.kind = scene::ShapeKind::box;
+    s.box_min = lo;
+    s.box_max = hi;
+    s.material = 0;
+    return s;
+}
+
+scene::Surface polygon(const std::string& name, std::vector<dvec3> pts) {
+    scene::Surface s;
+    s.name = name;
+    s.kind = scene::ShapeKind::polygon;
+    s.polygon = std::move(pts);
+    s.material = 0;
+    return s;
+}
+
+scene::Luminaire lamp(dvec3 p, double flux) {
+    scene::Luminaire l;
+    l.name = "lamp";
+    l.position = p;
+    l.flux_lm = flux;
+    return l;
+}
+
+/// An L-shaped closed room: 4 x 4 m less the 2 x 2 m quadrant x > 2, y > 2; 2.5 m high.
+/// Every wall is a polygon facing inward (counter-clockwise seen from inside).
+scene::Case l_room(double rho) {
+    scene::Case c = base_case(rho);
+    const double h = 2.5;
+    const std::vector<glm::dvec2> plan = {{0, 0}, {4, 0}, {4, 2}, {2, 2}, {2, 4}, {0, 4}};
+    std::vector<dvec3> floor, ceiling;
+    for (const auto& p : plan) floor.push_back({p.x, p.y, 0});
+    for (auto it = plan.rbegin(); it != plan.rend(); ++it) ceiling.push_back({it->x, it->y, h});
+    c.surfaces.push_back(polygon("floor", floor));
+    c.surfaces.push_back(polygon("ceiling", ceiling));
+    for (std::size_t k = 0; k < plan.size(); ++k) {
+        const auto a = plan[k], b = plan[(k + 1) % plan.size()];
+        // Seen from inside (left of a->b in plan), counter-clockwise: a, a up, b up, b.
+        c.surfaces.push_back(polygon("wall" + std::to_string(k),
+                                     {{a.x, a.y, 0}, {a.x, a.y, h}, {b.x, b.y, h}, {b.x, b.y, 0}}));
+    }
+    c.luminaires.push_back(lamp({1.0, 1.0, 2.0}, 1000));
+    return c;
+}
+
+solver::Solution run(const scene::Case& c, const mesh::SceneMesh& m, double converge,
+                     int samples = 1) {
+    auto backend = solver::make_cpu_backend();
+    solver::SolveOptions o;
+    o.converge = converge;
+    o.backend.shooter_samples = samples;
+    return solver::solve(c, m, {}, solver::plan_effects(c, m), *backend, o);
+}
+
+mesh::MeshSettings settings(double texel, double patch) {
+    mesh::MeshSettings s;
+    s.texel_size_m = texel;
+    s.patch_size_m = patch;
+    return s;
+}
+
+TEST(Closure, FormFactorsFromAnyPointInAClosedCubeSumToOne) {
+    scene::Case c = base_case(0.5);
+    c.surfaces.push_back(box("cube", dvec3(0), dvec3(1)));
+    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.3));
+    ASSERT_GT(m.patches.size(), 60u);
+    for (std::size_t t = 0; t < m.texels.size(); t += 37) {
+        const dvec3 r = m.texels.position[t];
+        const dvec3 n = m.regions[static_cast<std::size_t>(m.texels.region[t])].normal;
+        double sum = 0;
+        for (const mesh::Patch& p : m.patches) sum += solver::form_factor_exact(r, n, p.p, 3);
+        // The patches tile the cube's surface exactly: the contour integrals close up to
+        // rounding (each term is O(1), so 1e-12 is a few hundred ulps).
+        EXPECT_NEAR(sum, 1.0, 1e-12) << "texel " << t;
+    }
+}
+
+TEST(Reciprocity, FaceToFaceFormFactorsAgreeBothWays) {
+    // A_i F_ij = A_j F_ji with F_ij the area average over face i's texels of F(dA -> face j)
+    // (the sum over j's patches, which tile it exactly). The texel midpoint rule is O(h^2) for
+    // opposite faces; adjacent faces have a log-singular integrand along the shared edge, so
+    // their error is larger (O(h^2 log h)): h = 0.05 m on a 1 x 2 x 1.5 m box.
+    scene::Case c = base_case(0.5);
+    c.surfaces.push_back(box("box", dvec3(0), dvec3(1, 2, 1.5)));
+    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.05, 0.5));
+    auto area_F = [&](int from, int to) {
+        double s = 0;
+        const dvec3 n = m.regions[static_cast<std::size_t>(from)].normal;
+        for (std::size_t t = 0; t < m.texels.size(); ++t) {
+            if (m.texels.region[t] != from) continue;
+            for (const mesh::Patch& p : m.patches) {
+                if (p.region != to) continue;
+                s += m.texels.area_m2[t] * solver::form_factor_exact(m.texels.position[t], n, p.p, 3);
+            }
+        }
+        return s;
+    };
+    for (int i = 0; i < 6; ++i) {
+        for (int j = i + 1; j < 6; ++j) {
+            const double ij = area_F(i, j), ji = area_F(j, i);
+            const bool opposite = j == i + 1 && i % 2 == 0;  // floor/ceiling, x-/x+, y-/y+
+            EXPECT_NEAR(ij, ji, (opposite ? 1e-4 : 2e-3) * std::max(ij, ji))
+                << m.regions[i].name << " " << m.regions[j].name;
+        }
+    }
+}
+
+TEST(EnergyBalance, ClosedNonConvexRoomConservesEnergy) {
+    const scene::Case c = l_room(0.6);
+    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
+    const solver::EffectPlan plan = solver::plan_effects(c, m);
+    EXPECT_TRUE(plan.shadows.on) << "an L-shaped room can occlude: " << plan.shadows.why;
+    const solver::Solution s = run(c, m, 1e-2);
+    ASSERT_TRUE(s.converged);
+    // The accounting identity holds to rounding.
+    EXPECT_LT(s.energy.balance_error(), 1e-9);
+    // What escapes a closed room is discretisation error only (texel quadrature of the form
+    // factors near each shooter's edges); it must stay small.
+    EXPECT_LT(std::abs(s.energy.escaped_lm) / s.energy.emitted_lm, 1e-2);
+    // Furnace-like check: mean illuminance = Phi (1 - unshot - escaped) / (A (1 - rho)).
+    double area = 0, ha = 0;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        area += m.texels.area_m2[t];
+        ha += s.texel_H[t] * m.texels.area_m2[t];
+    }
+    EXPECT_NEAR(area, 2 * 12.0 + 2.5 * 16.0, 1e-9);
+    const double expected =
+        (s.energy.emitted_lm - s.energy.unshot_lm - s.energy.escaped_lm) / (area * 0.4);
+    EXPECT_NEAR(ha / area, expected, 1e-6 * expected);
+    for (double h : s.texel_H) ASSERT_TRUE(std::isfinite(h) && h >= 0.0);
+}
+
+TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
+    scene::Case c = base_case(0.5);
+    c.surfaces.push_back(box("room", dvec3(0), dvec3(3, 2, 2)));
+    scene::Surface plate;
+    plate.name = "plate";
+    plate.kind = scene::ShapeKind::rectangle;
+    plate.origin = {1, 0.5, 1};
+    plate.u = {1, 0, 0};
+    plate.v = {0, 1, 0};
+    plate.two_sided = true;
+    plate.material = 0;
+    c.surfaces.push_back(plate);
+    c.luminaires.push_back(lamp({1.5, 1.0, 1.8}, 1000));
+    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
+    solver::Solution one, two;
+    {
+        tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
+        one = run(c, m, 3e-2, 4);
+    }
+    {
+        tbb::global_control g(tbb::global_control::max_allowed_parallelism, 2);
+        two = run(c, m, 3e-2, 4);
+    }
+    ASSERT_EQ(one.shots, two.shots);
+    ASSERT_EQ(one.texel_H.size(), two.texel_H.size());
+    for (std::size_t t = 0; t < one.texel_H.size(); ++t) {
+        ASSERT_EQ(one.texel_H[t], two.texel_H[t]) << "texel " << t;
+    }
+    EXPECT_EQ(one.energy.absorbed_lm, two.energy.absorbed_lm);
+    EXPECT_EQ(one.energy.escaped_lm, two.energy.escaped_lm);
+}
+
+}  // namespace
+}  // namespace exitance
