@@ -15,6 +15,10 @@ option(EXITANCE_BUILD_BENCH "Build the benchmarks" ON)
 
 add_library(exitance_warnings INTERFACE)
 target_compile_options(exitance_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict falsely inside std::string at -O3 (GCC bug 105329).
+  target_compile_options(exitance_warnings INTERFACE -Wno-restrict)
+endif()
 if(EXITANCE_WERROR)
   target_compile_options(exitance_warnings INTERFACE -Werror)
 endif()
