@@ -1,6 +1,6 @@
 add_library(exitance_app STATIC src/pipeline.cpp)
 target_include_directories(exitance_app PUBLIC src)
-target_link_libraries(exitance_app PUBLIC exitance::report exitance::solver exitance::mesh
+target_link_libraries(exitance_app PUBLIC exitance::report exitance::gpu exitance::solver exitance::mesh
   exitance::scene PRIVATE fmt::fmt exitance_warnings)
 
 add_executable(exitance src/main.cpp)

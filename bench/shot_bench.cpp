@@ -1,13 +1,20 @@
-// One progressive-refinement shot on a real case (default: the office), on the CPU reference:
-// how many receiving texels per second a shot processes, with and without visibility.
+// One progressive-refinement shot on a real case (default: the office), on each backend, at
+// several texel counts: receivers per second, and milliseconds per shot for the visibility
+// projection and for the form factors. Plus a STREAM-style triad for this machine's memory
+// bandwidth, so a shot's time can be set against the bandwidth bound of the data it touches.
 //
 //   exitance_bench [--case=cases/office/office.toml] [--quality=normal] [benchmark flags]
+//   Benchmarks: BM_Shot/<backend 0 cpu, 1 gl>/<texels>, BM_Triad.
 
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
 
 namespace {
@@ -17,19 +24,40 @@ using namespace exitance;
 std::string g_case = std::string(EXITANCE_SOURCE_DIR) + "/cases/office/office.toml";
 std::string g_quality = "normal";
 
-/// The prepared case, loaded once for every benchmark.
-app::Prepared& prepared() {
-    static app::Prepared p = [] {
-        app::RunOptions o;
-        o.overrides.push_back({"solver.quality", g_quality});
-        return app::prepare(g_case, o);
-    }();
-    return p;
+/// The case meshed for about `texels` receiving elements (texel size from the total area),
+/// loaded once per size.
+app::Prepared& prepared(long texels) {
+    static std::map<long, app::Prepared> cache;
+    auto it = cache.find(texels);
+    if (it != cache.end()) return it->second;
+    app::RunOptions o;
+    o.overrides.push_back({"solver.quality", "\"" + g_quality + "\""});
+    app::Prepared p = app::prepare(g_case, o);
+    if (texels > 0) {
+        const double h = std::sqrt(p.mesh.total_area_m2 / double(texels));
+        o.overrides.push_back({"solver.texel_size_m", std::to_string(h)});
+        o.overrides.push_back({"solver.patch_size_m", std::to_string(std::max(h, p.c.solver.patch_size_m))});
+        p = app::prepare(g_case, o);
+    }
+    return cache.emplace(texels, std::move(p)).first->second;
 }
 
-void shot(benchmark::State& state, bool shadows, int samples) {
-    app::Prepared& p = prepared();
-    auto backend = solver::make_cpu_backend();
+void BM_Shot(benchmark::State& state) {
+    const bool gl = state.range(0) == 1;
+    app::Prepared& p = prepared(state.range(1));
+    std::unique_ptr<solver::ShootingBackend> backend;
+    try {
+        if (gl) {
+            gpu::GlOptions go;
+            go.item_buffer_size = p.c.solver.item_buffer_px;
+            backend = gpu::make_gl_backend(go);
+        } else {
+            backend = solver::make_cpu_backend();
+        }
+    } catch (const gpu::GlError& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
     const mesh::VirtualReceivers receivers = mesh::virtual_receivers(p.grids, p.c.sensors);
     solver::Band band;
     for (std::size_t t = 0; t < p.mesh.texels.size(); ++t) {
@@ -38,29 +66,51 @@ void shot(benchmark::State& state, bool shadows, int samples) {
         band.emission.push_back(0.0);
     }
     solver::BackendOptions bo;
-    bo.shadows = shadows;
-    bo.shooter_samples = samples;
+    bo.shadows = p.plan.shadows.on;
+    bo.shooter_samples = p.c.solver.shooter_samples;
+    bo.near_factor = p.c.solver.near_factor;
     backend->upload(p.mesh, receivers, band, bo);
     for (const auto& l : p.c.luminaire_instances()) backend->shoot_point({l.position, l.flux_lm});
+    // One warm-up shot (shader JIT on llvmpipe), then the timed ones.
+    backend->shoot_patch(backend->select_shooter().first);
+    const solver::StageTimes before = backend->times();
     for (auto _ : state) {
         const auto [patch, flux] = backend->select_shooter();
         benchmark::DoNotOptimize(backend->shoot_patch(patch));
     }
-    const double receivers_per_shot = double(p.mesh.texels.size() + receivers.size());
+    const solver::StageTimes after = backend->times();
+    const double shots = double(state.iterations());
     state.counters["texels"] = double(p.mesh.texels.size());
     state.counters["patches"] = double(p.mesh.patches.size());
-    state.counters["texels/s"] = benchmark::Counter(receivers_per_shot * double(state.iterations()),
+    state.counters["projection_ms"] = 1e3 * (after.projection - before.projection) / shots;
+    state.counters["form_factor_ms"] = 1e3 * (after.form_factor - before.form_factor) / shots;
+    state.counters["texels/s"] = benchmark::Counter(double(p.mesh.texels.size()) * shots,
                                                     benchmark::Counter::kIsRate);
-    state.counters["shots/s"] = benchmark::Counter(double(state.iterations()),
-                                                   benchmark::Counter::kIsRate);
+    state.SetLabel(backend->device());
 }
 
-void BM_CpuShot_NoShadows(benchmark::State& s) { shot(s, false, 1); }
-void BM_CpuShot_Shadows1(benchmark::State& s) { shot(s, true, 1); }
-void BM_CpuShot_Shadows4(benchmark::State& s) { shot(s, true, 4); }
-BENCHMARK(BM_CpuShot_NoShadows)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_CpuShot_Shadows1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_CpuShot_Shadows4)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_Triad(benchmark::State& state) {
+    const std::size_t n = std::size_t(1) << 23;  // 3 arrays x 64 MiB: far beyond any cache
+    std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * int64_t(3 * n * sizeof(double)));
+}
+
+BENCHMARK(BM_Triad)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Shot)
+    ->ArgNames({"gl", "texels"})
+    ->ArgsProduct({{0, 1}, {0}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Shot)
+    ->Name("BM_ShotScaling")
+    ->ArgNames({"gl", "texels"})
+    ->ArgsProduct({{0, 1}, {10000, 100000, 1000000}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -1,6 +1,7 @@
-add_library(exitance_report src/report.cpp)
+find_package(PNG REQUIRED)
+add_library(exitance_report src/report.cpp src/grid_image.cpp)
 add_library(exitance::report ALIAS exitance_report)
 target_include_directories(exitance_report PUBLIC include)
 target_link_libraries(exitance_report
   PUBLIC exitance::solver nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt exitance_warnings)
+  PRIVATE fmt::fmt PNG::PNG exitance_warnings)

@@ -2,6 +2,7 @@ add_library(exitance_scene
   src/source_loc.cpp
   src/case.cpp
   src/case_parser.cpp
+  src/photometry.cpp
   src/suggest.cpp
   src/toml_reader.cpp
 )

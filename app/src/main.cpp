@@ -1,6 +1,7 @@
 /// The `exitance` command line (SPEC.md "Commands"). The only place that maps exceptions to
 /// exit codes: 0 success, 2 bad input or usage, 3 max_shots reached, 1 anything else.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
 
 namespace {
@@ -25,6 +27,7 @@ struct CommonArgs {
     std::vector<std::string> sets;
     std::string backend, quality;
     bool quiet = false;
+    bool profile = false;
     int threads = 0;
 };
 
@@ -45,6 +48,7 @@ app::RunOptions run_options(const CommonArgs& a) {
 }
 
 void print_warnings(const app::Prepared& p) {
+    for (const auto& w : p.c.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     for (const auto& w : p.mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
@@ -59,6 +63,14 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
     report::write_outputs(out, p.c, p.mesh, p.plan, s, info);
     std::fputs(report::format_summary(p.c, p.mesh, p.plan, s, info).c_str(), stdout);
     std::printf("report    %s/\n", out.string().c_str());
+    if (a.profile && s.shots > 0) {
+        const double n = double(s.shots);
+        const report::Timing& t = info.timing;
+        std::printf("profile   %lld shots on %s: projection %.3f ms/shot, form factors %.3f ms/shot, "
+                    "the rest %.3f ms/shot\n",
+                    s.shots, info.backend.c_str(), 1e3 * t.projection / n, 1e3 * t.form_factor / n,
+                    1e3 * std::max(0.0, t.direct + t.solve - t.projection - t.form_factor) / n);
+    }
     if (!s.converged) {
         std::fprintf(stderr,
                      "exitance: stopped at max_shots = %lld before converge = %g was reached "
@@ -143,8 +155,17 @@ int cmd_info() {
     std::printf("  cpu   available: double-precision reference, Embree %d.%d.%d, %d threads\n",
                 RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH,
                 tbb::this_task_arena::max_concurrency());
-    std::printf("  gl    not part of this build (OpenGL 4.5 through EGL: a later version)\n");
-    std::printf("  auto  -> cpu\n");
+    try {
+        const gpu::GlInfo gl = gpu::probe_gl();
+        std::printf("  gl    available: %s\n", gl.platform.c_str());
+        std::printf("        GL vendor   %s\n", gl.vendor.c_str());
+        std::printf("        GL renderer %s\n", gl.renderer.c_str());
+        std::printf("        GL version  %s\n", gl.version.c_str());
+        std::printf("  auto  -> gl\n");
+    } catch (const gpu::GlError& e) {
+        std::printf("  gl    unavailable: %s\n", e.what());
+        std::printf("  auto  -> cpu\n");
+    }
     return kOk;
 }
 
@@ -173,6 +194,7 @@ int main(int argc, char** argv) {
     CLI::App* solve = cli.add_subcommand("solve", "solve a case and write its report");
     solve->add_option("case", a.case_path, "case file (TOML)")->required();
     solve->add_option("--out", out, "output folder (default out/<case name>)");
+    solve->add_flag("--profile", a.profile, "print milliseconds per shot for each stage");
     add_common(solve, true);
     CLI::App* check = cli.add_subcommand("check", "validate input, print the effect plan and mesh size");
     check->add_option("case", a.case_path, "case file (TOML)")->required();

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "exitance/gpu/gl_backend.h"
+
 namespace exitance::app {
 namespace {
 
@@ -77,21 +79,30 @@ Prepared prepare(const std::string& path, const RunOptions& options) {
     return p;
 }
 
-std::unique_ptr<solver::ShootingBackend> make_backend(const std::string& backend,
+std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSettings& settings,
                                                       std::string& note) {
-    if (backend == "gl") {
-        throw BackendError("--backend gl: the OpenGL backend is not part of this build yet; "
-                           "use --backend cpu");
+    const std::string& backend = settings.backend;
+    note.clear();
+    if (backend == "cpu") return solver::make_cpu_backend();
+    try {
+        gpu::GlOptions go;
+        go.item_buffer_size = settings.item_buffer_px;
+        auto gl = gpu::make_gl_backend(go);
+        if (backend == "auto") note = "auto: gl";
+        return gl;
+    } catch (const gpu::GlError& e) {
+        if (backend == "gl") throw BackendError(std::string("--backend gl: ") + e.what());
+        note = std::string("auto: cpu, since ") + e.what();
     }
-    note = backend == "auto" ? "auto: cpu (no GL backend in this build)" : "";
     return solver::make_cpu_backend();
 }
 
 solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& info) {
     std::string note;
-    auto backend = make_backend(p.c.solver.backend, note);
+    auto backend = make_backend(p.c.solver, note);
     info.version = kVersion;
     info.backend = backend->name();
+    info.backend_note = note;
     info.quality = scene::to_string(p.c.solver.quality);
     solver::SolveOptions so;
     so.converge = p.c.solver.converge;

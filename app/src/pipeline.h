@@ -36,9 +36,9 @@ Prepared prepare(const std::string& path, const RunOptions& options);
 /// Solves a prepared case on the backend its settings choose.
 solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& info);
 
-/// The backend `backend` ("auto", "cpu", "gl") resolves to; throws BackendError when a forced
-/// backend is unavailable.
-std::unique_ptr<solver::ShootingBackend> make_backend(const std::string& backend,
+/// The backend settings.backend ("auto", "cpu", "gl") resolves to; throws BackendError when a
+/// forced backend is unavailable. `note` says how `auto` chose.
+std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSettings& settings,
                                                       std::string& note);
 
 struct BackendError : std::runtime_error {

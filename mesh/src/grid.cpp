@@ -1,5 +1,6 @@
-/// Grid layout after EN 12464-1:2021 §5 (calculation grids): cells of spacing p, points at
-/// cell centres, p = 0.2 * 5^log10(d) unless the case gives one.
+/// Grid layout after EN 12464-1:2021 (calculation grids): cells of about p, points at cell
+/// centres, p = 0.2 * 5^log10(d) unless the case gives one; d the longer side of the area, the
+/// shorter when the sides differ by 2x or more; side / p rounded to the nearest whole number.
 
 #include "exitance/mesh/grid.h"
 
@@ -37,6 +38,19 @@ double en12464_spacing(double d_m) {
     return std::min(10.0, 0.2 * std::pow(5.0, std::log10(std::max(d_m, 1e-3))));
 }
 
+En12464Grid en12464_grid(double su_m, double sv_m) {
+    En12464Grid g;
+    const double longer = std::max(su_m, sv_m), shorter = std::min(su_m, sv_m);
+    // A long narrow area is gridded by its width: at 2:1 or more, d is the shorter side.
+    g.d_m = longer >= 2.0 * shorter ? shorter : longer;
+    g.p_m = en12464_spacing(g.d_m);
+    // EN 12464-1:2021 rounds side / p to the nearest whole number (the 2011 edition rounded
+    // up); the cells then are side / n, a little larger or smaller than p.
+    g.nu = std::max(1, static_cast<int>(std::lround(su_m / g.p_m)));
+    g.nv = std::max(1, static_cast<int>(std::lround(sv_m / g.p_m)));
+    return g;
+}
+
 std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
     std::vector<GridPoints> out;
     for (const scene::Grid& g : c.grids) {
@@ -58,17 +72,31 @@ std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
             }
             s0 += g.border_m, s1 -= g.border_m, t0 += g.border_m, t1 -= g.border_m;
             if (s1 <= s0 || t1 <= t0) continue;
-            const double spacing = g.spacing_m ? *g.spacing_m : en12464_spacing(std::max(s1 - s0, t1 - t0));
-            gp.spacing_m = spacing;
             gp.normal = g.normal ? glm::normalize(*g.normal) : r.normal;
-            const int nu = std::max(1, static_cast<int>(std::floor((s1 - s0) / spacing + 1e-9)));
-            const int nv = std::max(1, static_cast<int>(std::floor((t1 - t0) / spacing + 1e-9)));
-            const double os = s0 + 0.5 * ((s1 - s0) - (nu - 1) * spacing);
-            const double ot = t0 + 0.5 * ((t1 - t0) - (nv - 1) * spacing);
+            int nu = 1, nv = 1;
+            double step_s = 0.0, step_t = 0.0;
+            if (g.spacing_m) {
+                // Given: whole cells of that size, centred on the area.
+                const double spacing = *g.spacing_m;
+                nu = std::max(1, static_cast<int>(std::floor((s1 - s0) / spacing + 1e-9)));
+                nv = std::max(1, static_cast<int>(std::floor((t1 - t0) / spacing + 1e-9)));
+                step_s = step_t = spacing;
+                gp.spacing_m = spacing;
+            } else {
+                const En12464Grid rule = en12464_grid(s1 - s0, t1 - t0);
+                nu = rule.nu, nv = rule.nv;
+                step_s = (s1 - s0) / nu;
+                step_t = (t1 - t0) / nv;
+                const bool d_along_s =
+                    std::abs(rule.d_m - (s1 - s0)) <= std::abs(rule.d_m - (t1 - t0));
+                gp.spacing_m = d_along_s ? step_s : step_t;
+            }
+            const double os = s0 + 0.5 * ((s1 - s0) - (nu - 1) * step_s);
+            const double ot = t0 + 0.5 * ((t1 - t0) - (nv - 1) * step_t);
             for (int j = 0; j < nv; ++j) {
                 for (int i = 0; i < nu; ++i) {
-                    const glm::dvec3 on_face = r.origin + (os + i * spacing) * r.u +
-                                               (ot + j * spacing) * r.v;
+                    const glm::dvec3 on_face = r.origin + (os + i * step_s) * r.u +
+                                               (ot + j * step_t) * r.v;
                     if (!inside_region(m, region, on_face)) continue;
                     gp.points.push_back(on_face + g.height_m * r.normal);
                 }

@@ -1,6 +1,7 @@
 /// summary.json, patches.csv, grid and sensor tables, and the stdout summary.
 
 #include "exitance/report/report.h"
+#include "exitance/report/grid_image.h"
 
 #include <chrono>
 #include <cmath>
@@ -60,6 +61,7 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
     j["version"] = info.version;
     j["backend"] = info.backend;
     j["device"] = info.device;
+    if (!info.backend_note.empty()) j["backend_note"] = info.backend_note;
     j["quality"] = info.quality;
     j["effects"] = {{"direct", effect_json(plan.direct)},
                     {"shadows", effect_json(plan.shadows)},
@@ -131,6 +133,11 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
         }
         write_file_atomic(dir / fmt::format("grid-{}.csv", g.name), text);
     }
+    std::vector<glm::dvec3> luminaires;
+    for (const scene::LuminaireInstance& l : c.luminaire_instances()) luminaires.push_back(l.position);
+    for (const auto& g : s.grids) {
+        write_grid_png(dir / fmt::format("grid-{}.png", g.name), g, luminaires);
+    }
 
     text = "name,x,y,z,lux,measured_lux,residual_lux\n";
     for (std::size_t k = 0; k < c.sensors.size(); ++k) {
@@ -158,6 +165,7 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
     };
     line(fmt::format("exitance {}: case '{}' on {} ({})", info.version, c.name, info.backend,
                      info.device));
+    if (!info.backend_note.empty()) line("backend   " + info.backend_note);
     line("effects");
     line(effect("direct", plan.direct));
     line(effect("shadows", plan.shadows));

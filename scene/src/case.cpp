@@ -1,5 +1,6 @@
 #include "exitance/scene/case.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,18 +17,21 @@ SolverSettings preset(Quality q) {
             s.patch_size_m = 1.0;
             s.converge = 1e-2;
             s.shooter_samples = 1;
+            s.item_buffer_px = 256;
             break;
         case Quality::normal:
             s.texel_size_m = 0.05;
             s.patch_size_m = 0.5;
             s.converge = 1e-3;
             s.shooter_samples = 4;
+            s.item_buffer_px = 512;
             break;
         case Quality::high:
             s.texel_size_m = 0.025;
             s.patch_size_m = 0.25;
             s.converge = 1e-4;
             s.shooter_samples = 16;
+            s.item_buffer_px = 1024;
             break;
     }
     return s;
@@ -94,7 +98,16 @@ std::vector<LuminaireInstance> Case::luminaire_instances() const {
     for (std::size_t k = 0; k < luminaires.size(); ++k) {
         const Luminaire& l = luminaires[k];
         const bool single = l.array.count_u == 1 && l.array.count_v == 1;
-        const double flux_lm = l.flux_lm * l.multiplier * l.maintenance_factor;
+        const LuminaireFrame frame = luminaire_frame(l.aim, l.rotation_deg);
+        double flux_lm = l.flux_lm * l.multiplier * l.maintenance_factor;
+        double scale = 1.0;
+        if (l.photometry) {
+            // Tilt: the angle between aim and the nadir the file was measured at (straight down).
+            const double tilt_deg =
+                std::acos(std::clamp(-frame.nadir.z, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+            scale = l.multiplier * l.maintenance_factor * tilt_factor(*l.photometry, tilt_deg);
+            flux_lm = l.photometry->flux_lm * scale;
+        }
         for (int i = 0; i < l.array.count_u; ++i) {
             for (int j = 0; j < l.array.count_v; ++j) {
                 LuminaireInstance inst;
@@ -105,6 +118,9 @@ std::vector<LuminaireInstance> Case::luminaire_instances() const {
                 inst.position =
                     l.position + double(i) * l.array.step_u + double(j) * l.array.step_v;
                 inst.flux_lm = flux_lm;
+                inst.photometry = l.photometry;
+                inst.frame = frame;
+                inst.intensity_scale = scale;
                 out.push_back(std::move(inst));
             }
         }

@@ -11,6 +11,8 @@
 #include <cstdint>
 #include <fstream>
 #include <functional>
+#include <map>
+#include <memory>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -495,12 +497,13 @@ private:
         std::optional<std::int64_t> max_shots;
         std::optional<int> shooter_samples;
         std::optional<double> near_factor;
+        std::optional<int> item_buffer_px;
         const toml::node* texel_node = nullptr;
         const toml::node* patch_node = nullptr;
         r_.for_each(
             t, s,
             {"backend", "quality", "texel_size_m", "patch_size_m", "adaptive", "converge",
-             "max_shots", "shooter_samples", "near_factor"},
+             "max_shots", "shooter_samples", "near_factor", "item_buffer_px"},
             [&](const toml::key& key, const toml::node& v) {
                 const std::string_view k = key.str();
                 if (k == "backend") {
@@ -522,6 +525,8 @@ private:
                     max_shots = r_.integer(v, s, k, 1, std::numeric_limits<std::int64_t>::max());
                 } else if (k == "near_factor") {
                     near_factor = r_.number(v, s, k, kPositive);
+                } else if (k == "item_buffer_px") {
+                    item_buffer_px = static_cast<int>(r_.integer(v, s, k, 16, 8192));
                 } else {
                     shooter_samples = static_cast<int>(r_.integer(v, s, k, 1, kMaxInt));
                 }
@@ -536,6 +541,7 @@ private:
         out.max_shots = max_shots.value_or(out.max_shots);
         out.shooter_samples = shooter_samples.value_or(out.shooter_samples);
         out.near_factor = near_factor.value_or(out.near_factor);
+        out.item_buffer_px = item_buffer_px.value_or(out.item_buffer_px);
         out.loc = r_.loc(t);
         if (out.texel_size_m > out.patch_size_m) {
             const auto origin = [&](bool given) {
@@ -1018,6 +1024,7 @@ private:
         const Scope s = entity_scope("luminaire", l.name);
         bool position_given = false;
         bool flux_given = false;
+        bool photometry_given = false;
         r_.for_each(t, s,
                     {"name", "position", "flux_lm", "photometry", "aim", "rotation_deg",
                      "multiplier", "maintenance_factor", "array"},
@@ -1031,18 +1038,18 @@ private:
                             position_given = true;
                         } else if (k == "flux_lm") {
                             l.flux_lm = r_.number(v, s, k, kPositive);
+                            if (photometry_given) {
+                                r_.fail(key, both_message(l.name));
+                            }
                             flux_given = true;
                         } else if (k == "photometry") {
                             const fs::path file(r_.name(v, s, k));
-                            l.photometry = file.is_absolute() ? file : case_.dir / file;
                             if (flux_given) {
-                                r_.fail(key, fmt::format("luminaire '{}' gives both flux_lm and "
-                                                         "photometry: give one",
-                                                         l.name));
+                                r_.fail(key, both_message(l.name));
                             }
-                            r_.fail(key,
-                                    "photometry files (IES LM-63, EULUMDAT) are not supported yet: "
-                                    "give flux_lm for an isotropic source");
+                            l.photometry_path = file.is_absolute() ? file : case_.dir / file;
+                            l.photometry = load_photometry_file(l.photometry_path, r_.loc(v));
+                            photometry_given = true;
                         } else if (k == "aim") {
                             l.aim = unit(r_.direction(v, s, k));
                         } else if (k == "rotation_deg") {
@@ -1058,10 +1065,55 @@ private:
         if (!position_given) {
             r_.fail(t, fmt::format("luminaire '{}' needs a position", l.name));
         }
-        if (!flux_given) {
+        if (!flux_given && !photometry_given) {
             r_.fail(t, fmt::format("luminaire '{}' needs flux_lm or photometry", l.name));
         }
         case_.luminaires.push_back(std::move(l));
+    }
+
+    static std::string both_message(const std::string& name) {
+        return fmt::format("luminaire '{}' gives both flux_lm and photometry: give one (the "
+                           "file states the flux)",
+                           name);
+    }
+
+    /// Reads a photometry file once per case (luminaires may share one), and warns when its
+    /// table does not integrate to the flux the file states.
+    std::shared_ptr<const Photometry> load_photometry_file(const fs::path& path,
+                                                           const SourceLoc& at) {
+        const std::string key = path.lexically_normal().string();
+        if (const auto it = photometry_cache_.find(key); it != photometry_cache_.end()) {
+            return it->second;
+        }
+        std::error_code ec;
+        if (!fs::exists(path, ec)) {
+            throw InputError(at, fmt::format("cannot read photometry file '{}': no such file",
+                                             path.string()));
+        }
+        auto p = std::make_shared<const Photometry>(load_photometry(path));
+        // The 1 % bar: a table sampled at 5 degrees integrates within 0.1 % of the smooth
+        // distribution it was written from, so more means the file contradicts itself.
+        constexpr double kFluxTolerance = 0.01;
+        if (p->stated_flux_lm) {
+            const double rel = std::abs(p->flux_lm - *p->stated_flux_lm) / *p->stated_flux_lm;
+            if (rel > kFluxTolerance) {
+                case_.warnings.push_back(fmt::format(
+                    "{}: the intensity table integrates to {:.1f} lm, but the file states "
+                    "{:.1f} lm ({:+.1f} %); the table's flux is used",
+                    path.string(), p->flux_lm, *p->stated_flux_lm, 100.0 * (p->flux_lm /
+                                                                             *p->stated_flux_lm -
+                                                                             1.0)));
+            }
+        } else if (p->lamp_flux_lm && p->flux_lm > (1.0 + kFluxTolerance) * *p->lamp_flux_lm) {
+            // IES states only its lamps' flux: a luminaire cannot emit more than its lamps.
+            case_.warnings.push_back(fmt::format(
+                "{}: the intensity table integrates to {:.1f} lm, more than the {:.1f} lm of its "
+                "lamps (light output ratio {:.1f} %); the table's flux is used",
+                path.string(), p->flux_lm, *p->lamp_flux_lm,
+                100.0 * p->flux_lm / *p->lamp_flux_lm));
+        }
+        photometry_cache_.emplace(key, p);
+        return p;
     }
 
     LuminaireArray parse_array(const toml::node& v, const Scope& s) const {
@@ -1348,6 +1400,7 @@ private:
 
     Reader r_;
     Case case_;
+    std::map<std::string, std::shared_ptr<const Photometry>> photometry_cache_;
     /// Reference checks, run in file order once every entry is known.
     std::vector<std::function<void()>> deferred_;
 };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 namespace exitance::solver {
 namespace {
@@ -33,6 +34,11 @@ void CompensatedSum::add(double x) {
     const double t = sum_ + x;
     c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
     sum_ = t;
+}
+
+double PointSource::intensity_cd(const glm::dvec3& dir) const {
+    if (!photometry) return flux_lm / (4.0 * std::numbers::pi);
+    return intensity_scale * scene::intensity_cd(*photometry, frame, dir);
 }
 
 double Energy::balance_error() const {
@@ -64,7 +70,8 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
     if (plan.direct.on) {
         for (const scene::LuminaireInstance& l : c.luminaire_instances()) {
             emitted.add(l.flux_lm);
-            tally(backend.shoot_point({l.position, l.flux_lm}));
+            tally(backend.shoot_point(
+                {l.position, l.flux_lm, l.photometry, l.frame, l.intensity_scale}));
         }
     }
     s.direct_s = seconds_since(t0);

@@ -1,2 +1,13 @@
-exitance_test(app_test SOURCES validation_test.cpp cli_test.cpp LIBS exitance_app LABEL slow)
+add_executable(app_test validation_test.cpp cli_test.cpp)
+target_link_libraries(app_test PRIVATE exitance_app exitance::gpu GTest::gtest GTest::gtest_main
+  exitance_warnings)
+target_compile_definitions(app_test PRIVATE
+  EXITANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  EXITANCE_BINARY="$<TARGET_FILE:exitance>")
 add_dependencies(app_test exitance)
+# The conformance suite's gl half carries the label gl (llvmpipe in CI; skips cleanly where no
+# EGL context can be made); the rest is slow (whole solves).
+gtest_discover_tests(app_test TEST_FILTER "*/gl:GlAgainstCpu.*" PROPERTIES LABELS gl
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(app_test TEST_FILTER "-*/gl:GlAgainstCpu.*" PROPERTIES LABELS slow
+  DISCOVERY_TIMEOUT 60)

@@ -21,8 +21,8 @@ struct Result {
     std::string output;  // stdout and stderr together
 };
 
-Result exitance(const std::string& args) {
-    const std::string cmd = std::string(EXITANCE_BINARY) + " " + args + " 2>&1";
+Result exitance(const std::string& args, const std::string& env = "") {
+    const std::string cmd = env + std::string(EXITANCE_BINARY) + " " + args + " 2>&1";
     Result r;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     char buf[4096];
@@ -97,10 +97,27 @@ TEST_F(Cli, UsageErrorsExitTwo) {
     EXPECT_EQ(exitance("solve x.toml --quality best").code, 2);
 }
 
+// glvnd finds no EGL vendor when pointed at a file that does not exist: no context can be made.
+constexpr const char* kNoEgl = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl.json ";
+
 TEST_F(Cli, ForcedGlBackendThatCannotRunExitsOne) {
     const Result r = exitance("solve " + validation("v1_point_source.toml") + " --backend gl --out " +
-                              (dir_ / "out").string());
+                              (dir_ / "out").string(), kNoEgl);
     EXPECT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("--backend gl: no headless OpenGL 4.5 context could be made"),
+              std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "out" / "summary.json"));
+}
+
+TEST_F(Cli, AutoBackendFallsBackToCpuAndSaysWhy) {
+    const fs::path out = dir_ / "out";
+    const Result r = exitance("solve " + validation("v1_point_source.toml") + " --quiet --out " +
+                              out.string(), kNoEgl);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(r.output.find("auto: cpu, since no headless OpenGL 4.5 context"), std::string::npos)
+        << r.output;
+    const auto j = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(j["backend"], "cpu");
 }
 
 TEST_F(Cli, MaxShotsReachedExitsThreeWithResultsWritten) {
@@ -115,8 +132,8 @@ TEST_F(Cli, MaxShotsReachedExitsThreeWithResultsWritten) {
 
 TEST_F(Cli, SolveWritesTheFilesOfTheSpec) {
     const fs::path out = dir_ / "out";
-    const Result r = exitance("solve " + validation("v1_point_source.toml") + " --quiet --out " +
-                              out.string());
+    const Result r = exitance("solve " + validation("v1_point_source.toml") +
+                              " --backend cpu --quiet --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_EQ(first_line(out / "patches.csv"),
               "patch,surface,material,area_m2,cx,cy,cz,nx,ny,nz,illuminance_lux,exitance_lm_m2,"

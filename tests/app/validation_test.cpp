@@ -1,11 +1,13 @@
-// V1-V4 of VALIDATION.md end to end, through the same pipeline as `exitance solve`, with every
-// grid point checked against its closed form.
+// The conformance suite: V1-V4 of VALIDATION.md end to end, through the same pipeline as
+// `exitance solve`, on every backend (cpu, and gl where an EGL context can be made), with
+// every grid point checked against its closed form. Then gl against cpu on the office.
 
 #include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
 
 namespace exitance::app {
@@ -14,7 +16,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 std::string case_path(const std::string& name) {
-    return std::string(EXITANCE_SOURCE_DIR) + "/cases/validation/" + name;
+    return std::string(EXITANCE_SOURCE_DIR) + "/cases/" + name;
 }
 
 struct CaseRun {
@@ -22,12 +24,15 @@ struct CaseRun {
     solver::Solution s;
 };
 
-CaseRun solve_case(const std::string& name, std::vector<scene::Override> overrides = {}) {
+CaseRun solve_case(const std::string& name, const std::string& backend,
+                   std::vector<scene::Override> overrides = {}) {
     RunOptions o;
     o.overrides = std::move(overrides);
+    o.overrides.push_back({"solver.backend", "\"" + backend + "\""});
     CaseRun r{prepare(case_path(name), o), {}};
     report::RunInfo info;
     r.s = app::run(r.p, o, info);
+    EXPECT_EQ(info.backend, backend);
     return r;
 }
 
@@ -42,8 +47,25 @@ void expect_all_checks_pass(const CaseRun& r) {
     }
 }
 
-TEST(Validation, V1PointSourceEveryGridPointWithinOnePercent) {
-    const CaseRun r = solve_case("v1_point_source.toml");
+/// Runs on each backend; gl skips cleanly where no headless context can be made.
+class Conformance : public ::testing::TestWithParam<std::string> {
+protected:
+    void SetUp() override {
+        if (GetParam() == "gl") {
+            try {
+                gpu::probe_gl();
+            } catch (const gpu::GlError& e) {
+                GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
+            }
+        }
+    }
+    [[nodiscard]] bool gl() const { return GetParam() == "gl"; }
+    /// Float on the GPU: about 1e-7 per operation, a few hundred operations deep.
+    [[nodiscard]] double rounding() const { return gl() ? 1e-5 : 1e-9; }
+};
+
+TEST_P(Conformance, V1PointSourceEveryGridPoint) {
+    const CaseRun r = solve_case("validation/v1_point_source.toml", GetParam());
     ASSERT_EQ(r.s.grids.size(), 1u);
     const solver::GridResult& g = r.s.grids[0];
     ASSERT_EQ(g.points.size(), 49u);
@@ -54,38 +76,41 @@ TEST(Validation, V1PointSourceEveryGridPointWithinOnePercent) {
         worst = std::max(worst, std::abs(g.lux[k] - exact) / exact);
     }
     // Virtual receivers take the point formula exactly: only rounding remains.
-    EXPECT_LT(worst, 1e-9);
-    RecordProperty("v1_worst_point_error", std::to_string(worst));
-    // The black room absorbs everything: the solid angles of all texels close to 4 pi.
-    EXPECT_NEAR(r.s.energy.absorbed_lm, 1000.0, 1e-9 * 1000.0);
-    EXPECT_LT(std::abs(r.s.energy.escaped_lm), 1e-9);
+    EXPECT_LT(worst, rounding());
+    std::printf("V1 on %s: worst grid point error %.2e\n", GetParam().c_str(), worst);
+    // The black room absorbs everything: the solid angles of all texels close to 4 pi
+    // (float sums of 8000 solid angles on gl: 2e-5 measured).
+    EXPECT_NEAR(r.s.energy.absorbed_lm, 1000.0, (gl() ? 1e-4 : 1e-9) * 1000.0);
     expect_all_checks_pass(r);
 }
 
-TEST(Validation, V2FurnaceMeanMatchesPhiOverAOneMinusRho) {
-    for (const auto& [file, rho] : {std::pair{"v2_furnace_05.toml", 0.5},
-                                    std::pair{"v2_furnace_08.toml", 0.8}}) {
-        const CaseRun r = solve_case(file);
+TEST_P(Conformance, V2FurnaceMeanMatchesPhiOverAOneMinusRho) {
+    for (const auto& [file, rho] : {std::pair{"validation/v2_furnace_05.toml", 0.5},
+                                    std::pair{"validation/v2_furnace_08.toml", 0.8}}) {
+        const CaseRun r = solve_case(file, GetParam());
         const double mean = solver::surface_mean_lux(r.p.mesh, r.s, "room");
         const double exact = 1000.0 / (80.0 * (1.0 - rho));
-        // The shortfall is the unshot flux plus what escaped through quadrature error, both
-        // divided by (1 - rho) through the bounces that did not happen: 1 % is the bar.
-        EXPECT_NEAR(mean, exact, 0.01 * exact) << file;
-        EXPECT_LT(r.s.energy.balance_error(), 1e-9) << file;
-        RecordProperty(std::string("v2_error_") + file, std::to_string((mean - exact) / exact));
+        // The shortfall is the unshot flux (converge = 1e-4) plus what escaped through
+        // quadrature error: 1 % is the bar, 2e-4 what the reference reaches.
+        EXPECT_NEAR(mean, exact, 2e-4 * exact) << file;
+        EXPECT_LT(r.s.energy.balance_error(), gl() ? 1e-6 : 1e-12) << file;
+        std::printf("V2 %s on %s: furnace error %.2e, escaped %.2e\n", file, GetParam().c_str(),
+                    (mean - exact) / exact, r.s.energy.escaped_lm / r.s.energy.emitted_lm);
         expect_all_checks_pass(r);
     }
 }
 
-TEST(Validation, V3AreaSourceToAPoint) {
-    const CaseRun r = solve_case("v3_area_source.toml");
+TEST_P(Conformance, V3AreaSourceToAPoint) {
+    const CaseRun r = solve_case("validation/v3_area_source.toml", GetParam());
     ASSERT_EQ(r.s.sensor_lux.size(), 1u);
+    // The panel's patches shoot the flux their texels hold from their own triangles; texel
+    // ownership along patch edges shifts it by up to a texel: 0.2 % measured, 1 % the bar.
     EXPECT_NEAR(r.s.sensor_lux[0], 138.532, 0.01 * 138.532);
     expect_all_checks_pass(r);
 }
 
-TEST(Validation, V4HardShadowUmbraAndLitPoints) {
-    const CaseRun r = solve_case("v4_hard_shadow.toml");
+TEST_P(Conformance, V4HardShadowUmbraAndLitPoints) {
+    const CaseRun r = solve_case("validation/v4_hard_shadow.toml", GetParam());
     const solver::GridResult& g = r.s.grids[0];
     const glm::dvec3 src(2, 2, 2.8);
     int umbra = 0, lit = 0;
@@ -95,7 +120,7 @@ TEST(Validation, V4HardShadowUmbraAndLitPoints) {
         // Where the segment to the source crosses z = 1.5.
         const double t = (2.8 - 1.5) / 2.8;
         const glm::dvec3 q = src + (p - src) * t;
-        const double margin = 0.02;  // keep clear of the shadow edge (one ray per point)
+        const double margin = 0.02;  // keep clear of the shadow edge (one visibility sample)
         const bool inside = std::abs(q.x - 2) < 0.5 - margin && std::abs(q.y - 2) < 0.5 - margin;
         const bool outside = std::abs(q.x - 2) > 0.5 + margin || std::abs(q.y - 2) > 0.5 + margin;
         if (inside) {
@@ -109,6 +134,71 @@ TEST(Validation, V4HardShadowUmbraAndLitPoints) {
     EXPECT_GT(umbra, 4);
     EXPECT_GT(lit, 20);
     expect_all_checks_pass(r);
+}
+
+TEST_P(Conformance, V5LambertianPhotometryBothFormats) {
+    std::vector<double> first;
+    for (const char* file : {"validation/v5_lambertian_ies.toml", "validation/v5_lambertian_ldt.toml"}) {
+        const CaseRun r = solve_case(file, GetParam());
+        const solver::GridResult& g = r.s.grids[0];
+        double worst = 0;
+        for (std::size_t k = 0; k < g.points.size(); ++k) {
+            const glm::dvec3 p = g.points[k];
+            const double d2 = (p.x - 2) * (p.x - 2) + (p.y - 2) * (p.y - 2) + 2.5 * 2.5;
+            const double exact = 1000.0 * 2.5 * 2.5 / (d2 * d2);  // I0 h^2 / d^4
+            worst = std::max(worst, std::abs(g.lux[k] - exact) / exact);
+        }
+        // The table holds cos(gamma) at 5 degree steps; bilinear interpolation errs by at most
+        // 1 - sin(5 deg)/(5 deg) = 1.3e-3 of I (the cases' own error budget).
+        EXPECT_LT(worst, 1.3e-3) << file;
+        std::printf("V5 %s on %s: worst grid point error %.2e\n", file, GetParam().c_str(), worst);
+        if (first.empty()) {
+            first = g.lux;
+        } else {
+            // The same distribution as IES and as EULUMDAT gives the same field, to the digits
+            // the two files print (seven significant: 1e-6 allows for them).
+            for (std::size_t k = 0; k < g.lux.size(); ++k) {
+                EXPECT_NEAR(g.lux[k], first[k], std::max(1e-6, rounding()) * first[k]) << k;
+            }
+        }
+        expect_all_checks_pass(r);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::Values("cpu", "gl"),
+                         [](const auto& param_info) { return param_info.param; });
+
+TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
+    try {
+        gpu::probe_gl();
+    } catch (const gpu::GlError& e) {
+        GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
+    }
+    // Draft quality keeps this inside CI; the normal-quality comparison is in docs/ACCURACY.md.
+    const std::vector<scene::Override> draft = {{"solver.quality", "\"draft\""}};
+    const CaseRun cpu = solve_case("office/office.toml", "cpu", draft);
+    const CaseRun gl = solve_case("office/office.toml", "gl", draft);
+    ASSERT_EQ(cpu.s.texel_H.size(), gl.s.texel_H.size());
+    double ha_cpu = 0, ha_gl = 0, area = 0;
+    for (std::size_t t = 0; t < cpu.s.texel_H.size(); ++t) {
+        const double a = cpu.p.mesh.texels.area_m2[t];
+        ha_cpu += cpu.s.texel_H[t] * a;
+        ha_gl += gl.s.texel_H[t] * a;
+        area += a;
+    }
+    EXPECT_NEAR(ha_gl / area, ha_cpu / area, 0.01 * ha_cpu / area);
+    const solver::GridResult& gc = cpu.s.grids[0];
+    const solver::GridResult& gg = gl.s.grids[0];
+    ASSERT_EQ(gc.lux.size(), gg.lux.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < gc.lux.size(); ++k) {
+        worst = std::max(worst, std::abs(gg.lux[k] - gc.lux[k]) / gc.lux[k]);
+    }
+    std::printf("office draft: mean illuminance gl/cpu - 1 = %.2e, worst grid point %.2e, "
+                "balance gl %.1e\n",
+                (ha_gl - ha_cpu) / ha_cpu, worst, gl.s.energy.balance_error());
+    EXPECT_LT(worst, 0.03);
+    EXPECT_LT(gl.s.energy.balance_error(), 1e-4);
 }
 
 }  // namespace

@@ -213,5 +213,63 @@ TEST(Grid, En12464SpacingAndCellCentres) {
     EXPECT_NEAR(hi, 3.5, 1e-12);
 }
 
+TEST(Grid, En12464RuleChoosesDAndRoundsCounts) {
+    // 5 x 4 m: d = 5 (ratio 1.25), p = 0.2 * 5^log10(5) = 0.6160 m; 5 / p = 8.11 -> 8 and
+    // 4 / p = 6.49 -> 6 (EN 12464-1:2021 rounds; the 2011 edition's rounding up gave 9 x 7).
+    En12464Grid g = en12464_grid(5.0, 4.0);
+    EXPECT_DOUBLE_EQ(g.d_m, 5.0);
+    EXPECT_NEAR(g.p_m, 0.2 * std::pow(5.0, std::log10(5.0)), 1e-12);
+    EXPECT_NEAR(g.p_m, 0.61601, 1e-5);
+    EXPECT_EQ(g.nu, 8);
+    EXPECT_EQ(g.nv, 6);
+    // 10 x 4 m: the sides differ by 2.5x, so d = 4, p = 0.5271 m: 18.97 -> 19, 7.59 -> 8.
+    g = en12464_grid(10.0, 4.0);
+    EXPECT_DOUBLE_EQ(g.d_m, 4.0);
+    EXPECT_NEAR(g.p_m, 0.52705, 1e-5);
+    EXPECT_EQ(g.nu, 19);
+    EXPECT_EQ(g.nv, 8);
+    // Exactly 2:1 counts as "2x or more"; orientation does not matter.
+    EXPECT_DOUBLE_EQ(en12464_grid(4.0, 8.0).d_m, 4.0);
+    EXPECT_DOUBLE_EQ(en12464_grid(7.9, 4.0).d_m, 7.9);
+    // p <= 10 m: a 10 km area would give 0.2 * 5^4 = 125 m.
+    g = en12464_grid(10000.0, 9000.0);
+    EXPECT_DOUBLE_EQ(g.p_m, 10.0);
+    EXPECT_EQ(g.nu, 1000);
+    // At least one point on a tiny area.
+    g = en12464_grid(0.01, 0.01);
+    EXPECT_EQ(g.nu, 1);
+    EXPECT_EQ(g.nv, 1);
+}
+
+TEST(Grid, En12464GridPointsAtCellCentres) {
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = "room";
+    s.kind = scene::ShapeKind::box;
+    s.box_max = {6, 5, 3};
+    s.material = 0;
+    c.surfaces.push_back(s);
+    scene::Grid g;
+    g.name = "wp";
+    g.over = "room/floor";
+    g.height_m = 0.8;
+    g.border_m = 0.5;  // the area is 5 x 4 m: 8 x 6 cells of 0.625 x 0.6667 m
+    c.grids.push_back(g);
+    const SceneMesh m = build_scene_mesh(c, settings(0.25, 1.0));
+    const auto grids = build_grids(c, m);
+    ASSERT_EQ(grids.size(), 1u);
+    ASSERT_EQ(grids[0].points.size(), 48u);
+    EXPECT_NEAR(grids[0].spacing_m, 0.625, 1e-12);  // d / n along d (x)
+    double xlo = 10, xhi = -10, ylo = 10, yhi = -10;
+    for (const auto& p : grids[0].points) {
+        xlo = std::min(xlo, p.x), xhi = std::max(xhi, p.x);
+        ylo = std::min(ylo, p.y), yhi = std::max(yhi, p.y);
+    }
+    EXPECT_NEAR(xlo, 0.5 + 0.3125, 1e-9);
+    EXPECT_NEAR(xhi, 5.5 - 0.3125, 1e-9);
+    EXPECT_NEAR(ylo, 0.5 + 4.0 / 12, 1e-9);
+    EXPECT_NEAR(yhi, 4.5 - 4.0 / 12, 1e-9);
+}
+
 }  // namespace
 }  // namespace exitance::mesh

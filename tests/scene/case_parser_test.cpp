@@ -862,13 +862,10 @@ const ErrorCase kSurfaces[] = {
 };
 
 const ErrorCase kLuminaires[] = {
-    {"photometry_not_supported",
-     "[[luminaire]]\nname = \"L\"\nposition = [0, 0, 2]\nphotometry = \"down.ies\"\n",
-     "bad.toml:4:1: error: photometry files (IES LM-63, EULUMDAT) are not supported yet: give "
-     "flux_lm for an isotropic source"},
     {"flux_and_photometry",
      "[[luminaire]]\nname = \"L\"\nflux_lm = 100\nphotometry = \"down.ies\"\n",
-     "bad.toml:4:1: error: luminaire 'L' gives both flux_lm and photometry: give one"},
+     "bad.toml:4:1: error: luminaire 'L' gives both flux_lm and photometry: give one (the file "
+     "states the flux)"},
     {"neither_flux_nor_photometry", "[[luminaire]]\nname = \"L\"\nposition = [0, 0, 2]\n",
      "bad.toml:1:1: error: luminaire 'L' needs flux_lm or photometry"},
     {"luminaire_without_position", "[[luminaire]]\nname = \"L\"\nflux_lm = 100\n",

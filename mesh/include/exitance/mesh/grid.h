@@ -14,14 +14,26 @@ namespace exitance::mesh {
 
 struct GridPoints {
     std::string name;
-    double spacing_m = 0.0;          ///< the spacing used (given, or EN 12464-1's rule)
+    /// The spacing used: as given, or under EN 12464-1's rule the cell side along the side
+    /// the rule was applied to (d / n).
+    double spacing_m = 0.0;
     std::vector<glm::dvec3> points;
     glm::dvec3 normal{0.0, 0.0, 1.0};
 };
 
-/// EN 12464-1 grid spacing for a calculation area whose longer side is d metres:
+/// EN 12464-1 grid spacing for a calculation area of characteristic size d metres:
 /// p = 0.2 * 5^log10(d), at most 10 m.
 double en12464_spacing(double d_m);
+
+/// The EN 12464-1:2021 grid of a calculation area su x sv metres: d is the longer side, or
+/// the shorter when the longer is at least twice it; p = en12464_spacing(d); along each side
+/// side / p cells rounded to the nearest whole number (at least 1), points at cell centres.
+struct En12464Grid {
+    double d_m = 0.0;   ///< the size the rule was applied to
+    double p_m = 0.0;   ///< 0.2 * 5^log10(d), at most 10 m
+    int nu = 1, nv = 1; ///< cells (points) along su and sv
+};
+En12464Grid en12464_grid(double su_m, double sv_m);
 
 /// Lays each grid over its face: cells of the spacing centred on the face's extent less the
 /// border, one point per cell centre inside the face, raised by height_m along the face normal.

@@ -27,6 +27,7 @@ struct RunInfo {
     std::string backend;  ///< "cpu" | "gl"
     std::string device;
     std::string quality;
+    std::string backend_note;  ///< how `auto` chose, when it did
     Timing timing;
 };
 
@@ -35,8 +36,8 @@ nlohmann::json summary_json(const scene::Case& c, const mesh::SceneMesh& m,
                             const solver::EffectPlan& plan, const solver::Solution& s,
                             const RunInfo& info);
 
-/// Writes summary.json, patches.csv, grid-<name>.csv and sensors.csv into `dir` (created if
-/// needed). `info.timing.report` is filled with the time the writing took.
+/// Writes summary.json, patches.csv, grid-<name>.csv, grid-<name>.png and sensors.csv into
+/// `dir` (created if needed). `info.timing.report` is filled with the time the writing took.
 void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
                    const mesh::SceneMesh& m, const solver::EffectPlan& plan,
                    const solver::Solution& s, RunInfo& info);

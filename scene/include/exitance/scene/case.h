@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,6 +13,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "exitance/scene/photometry.h"
 #include "exitance/scene/source_loc.h"
 
 namespace exitance::scene {
@@ -34,6 +36,8 @@ struct SolverSettings {
     /// 0.48 / near_factor^2 (tests/solver/form_factor_test.cpp): 100 keeps it at 5e-5, under
     /// the 1e-4 energy closure the reference must hold.
     double near_factor = 100.0;
+    /// Side of the gl backend's stereographic item buffer in pixels (extension).
+    int item_buffer_px = 512;
     SourceLoc loc;                  ///< the [solver] table (or the file when absent)
 };
 
@@ -124,10 +128,12 @@ struct Luminaire {
     std::string name;
     glm::dvec3 position{0.0};
     double flux_lm = 0.0;            ///< isotropic point source flux (before multiplier/maintenance)
-    std::filesystem::path photometry;  ///< empty: isotropic (photometry files: a later issue)
-    glm::dvec3 aim{0.0, 0.0, -1.0};  ///< unit vector (normalised on load)
-    double rotation_deg = 0.0;
-    double multiplier = 1.0;
+    std::filesystem::path photometry_path;  ///< resolved against the case folder; empty: isotropic
+    /// The file's intensity table (null: isotropic flux_lm). Shared by luminaires naming one file.
+    std::shared_ptr<const Photometry> photometry;
+    glm::dvec3 aim{0.0, 0.0, -1.0};  ///< photometric nadir, unit vector (normalised on load)
+    double rotation_deg = 0.0;       ///< turns C0 toward C90 about aim (docs/photometry.md)
+    double multiplier = 1.0;         ///< on the flux (isotropic) or every candela value (file)
     double maintenance_factor = 1.0;
     LuminaireArray array;
     SourceLoc loc;
@@ -138,7 +144,14 @@ struct LuminaireInstance {
     int luminaire = -1;   ///< index into Case::luminaires
     std::string name;     ///< "name" or "name[i,j]" for array copies
     glm::dvec3 position{0.0};
-    double flux_lm = 0.0; ///< flux_lm * multiplier * maintenance_factor
+    /// What it emits: flux_lm * multiplier * maintenance_factor, or for a photometry file the
+    /// table's integrated flux * intensity_scale.
+    double flux_lm = 0.0;
+    std::shared_ptr<const Photometry> photometry;  ///< null: isotropic
+    LuminaireFrame frame;                          ///< from aim and rotation_deg
+    /// multiplier * maintenance_factor * the file's tilt factor at the luminaire's tilt: the
+    /// factor on every candela value of the table (1 for isotropic sources).
+    double intensity_scale = 1.0;
 };
 
 struct Grid {
@@ -202,6 +215,8 @@ struct Case {
     std::optional<Fit> fit;
     std::vector<View> views;
     std::vector<Expect> expects;
+    /// Problems worth telling but not fatal ("file: warning text"), printed on stderr.
+    std::vector<std::string> warnings;
 
     [[nodiscard]] int find_material(const std::string& name) const;  ///< -1 when absent
     [[nodiscard]] std::vector<LuminaireInstance> luminaire_instances() const;

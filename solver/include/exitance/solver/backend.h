@@ -11,6 +11,7 @@
 
 #include "exitance/mesh/grid.h"
 #include "exitance/mesh/scene_mesh.h"
+#include "exitance/scene/photometry.h"
 
 namespace exitance::solver {
 
@@ -20,10 +21,28 @@ struct Band {
     std::vector<double> emission;    ///< E per texel (lm/m^2 or W/m^2), >= 0
 };
 
-/// An isotropic point source (luminaires are shot first, as points with no area).
+/// A point source (luminaires are shot first, as points with no area): isotropic when
+/// `photometry` is null, else the file's intensity table in `frame`, times intensity_scale.
 struct PointSource {
+    PointSource() = default;
+    /// Isotropic: flux_lm / 4 pi cd in every direction.
+    PointSource(const glm::dvec3& p, double flux) : position(p), flux_lm(flux) {}
+    /// Photometric: the table in `f`, every candela value times `scale`; `flux` its emitted flux.
+    PointSource(const glm::dvec3& p, double flux, std::shared_ptr<const scene::Photometry> table,
+                const scene::LuminaireFrame& f, double scale)
+        : position(p), flux_lm(flux), photometry(std::move(table)), frame(f),
+          intensity_scale(scale) {}
+
     glm::dvec3 position{0.0};
+    /// What it emits (lm): for a photometric source the table's integrated flux times
+    /// intensity_scale (scene::LuminaireInstance::flux_lm), so the energy balance holds.
     double flux_lm = 0.0;
+    std::shared_ptr<const scene::Photometry> photometry;  ///< null: isotropic, flux_lm / 4 pi cd
+    scene::LuminaireFrame frame;                          ///< nadir, C0, C90 in world space
+    double intensity_scale = 1.0;                         ///< factor on every candela value
+
+    /// Intensity (cd) toward the unit world direction `dir`.
+    [[nodiscard]] double intensity_cd(const glm::dvec3& dir) const;
 };
 
 struct BackendOptions {

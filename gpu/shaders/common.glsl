@@ -1,0 +1,77 @@
+// Shared GLSL: the twins of solver/include/exitance/solver/form_factor.h (tested against the
+// C++ float instantiation in tests/gpu) and the stereographic projection of DESIGN.md §4.
+
+const float PI = 3.14159265358979;
+
+// Stereographic projection of the unit direction d, in the frame (t, b, n), onto the unit disc:
+// the hemisphere d.n >= 0 maps inside it.
+vec2 stereographic(vec3 d, vec3 t, vec3 b, vec3 n) {
+    return vec2(dot(d, t), dot(d, b)) / max(1.0 + dot(d, n), 1e-6);
+}
+
+// One edge's term of Lambert's contour integral: gamma (n . g) with g the unit normal of the
+// plane through the receiver and the edge.
+float contour_term(vec3 a, vec3 b, vec3 n) {
+    vec3 g = cross(a, b);
+    float len = length(g);
+    return len > 0.0 ? atan(len, dot(a, b)) * dot(n, g) / len : 0.0;
+}
+
+// Exact form factor from a differential area at r (unit normal n) to the triangle p0 p1 p2
+// (counter-clockwise seen from its front), clipped to the receiver's hemisphere first. Written
+// without arrays: each edge keeps its part above the horizon, and the horizon closes the
+// polygon from where it leaves to where it comes back (the same edges Sutherland-Hodgman
+// gives the C++ twin; dynamic indexing spills to memory on llvmpipe).
+float form_factor_exact(vec3 r, vec3 n, vec3 p0, vec3 p1, vec3 p2) {
+    vec3 a0 = p0 - r, a1 = p1 - r, a2 = p2 - r;
+    float d0 = dot(a0, n), d1 = dot(a1, n), d2 = dot(a2, n);
+    float sum = 0.0;
+    vec3 leave = vec3(0.0), enter = vec3(0.0);
+    bool crossed = false;
+    for (int k = 0; k < 3; ++k) {
+        vec3 a = k == 0 ? a0 : (k == 1 ? a1 : a2);
+        vec3 b = k == 0 ? a1 : (k == 1 ? a2 : a0);
+        float da = k == 0 ? d0 : (k == 1 ? d1 : d2);
+        float db = k == 0 ? d1 : (k == 1 ? d2 : d0);
+        bool ina = da >= 0.0, inb = db >= 0.0;
+        vec3 x = a + (b - a) * (da / (ina != inb ? da - db : 1.0));
+        sum += (ina || inb) ? contour_term(ina ? a : x, inb ? b : x, n) : 0.0;
+        leave = ina && !inb ? x : leave;
+        enter = !ina && inb ? x : enter;
+        crossed = crossed || (ina != inb);
+    }
+    sum += crossed ? contour_term(leave, enter, n) : 0.0;
+    return max(-sum / (2.0 * PI), 0.0);
+}
+
+// Disc approximation (Wallace et al. 1989).
+float form_factor_disc(vec3 r, vec3 n, vec3 c, vec3 ns, float area) {
+    vec3 d = c - r;
+    float r2 = dot(d, d);
+    float inv = inversesqrt(r2);
+    float cos_r = max(0.0, dot(n, d) * inv);
+    float cos_s = max(0.0, -dot(ns, d) * inv);
+    return area * cos_r * cos_s / (PI * r2 + area);
+}
+
+// The near/far rule of every backend: exact within near_factor * sqrt(area) of the centroid.
+float form_factor(vec3 r, vec3 n, vec3 p0, vec3 p1, vec3 p2, vec3 c, vec3 ns, float area,
+                  float near_factor) {
+    vec3 d = c - r;
+    return dot(d, d) < near_factor * near_factor * area ? form_factor_exact(r, n, p0, p1, p2)
+                                                        : form_factor_disc(r, n, c, ns, area);
+}
+
+// Solid angle of triangle (a, b, c) seen from o (Van Oosterom & Strackee 1983).
+float solid_angle_triangle(vec3 o, vec3 a, vec3 b, vec3 c) {
+    vec3 x = a - o, y = b - o, z = c - o;
+    float lx = length(x), ly = length(y), lz = length(z);
+    float num = abs(dot(x, cross(y, z)));
+    float den = lx * ly * lz + dot(x, y) * lz + dot(x, z) * ly + dot(y, z) * lx;
+    return 2.0 * atan(num, den);
+}
+
+float solid_angle_parallelogram(vec3 o, vec3 corner, vec3 du, vec3 dv) {
+    return solid_angle_triangle(o, corner, corner + du, corner + du + dv) +
+           solid_angle_triangle(o, corner, corner + du + dv, corner + dv);
+}

@@ -1,0 +1,220 @@
+// The receiving pass: one invocation per texel (or per virtual receiver when VIRTUAL is
+// defined), each the only writer of its element: visibility from the item buffer, the form
+// factor (the same kernels and near/far rule as the CPU reference), accumulation into the
+// irradiance and unshot textures. No atomics, so results are deterministic.
+layout(local_size_x = 64) in;
+
+struct Texel {
+    vec2 uv;      // centroid in chart cell units
+    uint chart;
+    uint patch_id;
+    float area;
+    float full;   // 1: a whole cell (integrate with 2 x 2 Gauss), 0: clipped (centroid)
+    uint i, j;    // the cell in its chart; its atlas texel is chart.info.yz + (i, j)
+};
+struct Chart {
+    vec4 origin;
+    vec4 du;
+    vec4 dv;
+    vec4 normal_rho;  // xyz normal, w reflectance
+    uvec4 info;       // x region, yz the chart's corner in the atlas
+};
+struct Virtual {
+    vec4 position;
+    vec4 normal;
+};
+
+layout(std430, binding = 0) readonly buffer Texels { Texel texels[]; };
+layout(std430, binding = 1) readonly buffer Charts { Chart charts[]; };
+layout(std430, binding = 2) writeonly buffer Flux { float flux[]; };
+layout(std430, binding = 4) buffer VirtualH { float virtual_H[]; };
+layout(std430, binding = 5) readonly buffer Seen { uint seen[]; };
+layout(std430, binding = 6) readonly buffer Virtuals { Virtual virtuals[]; };
+layout(std430, binding = 9) readonly buffer Table { float table[]; };  // nC, nG, C, gamma, cd
+layout(binding = 0, r32f) uniform image2D u_H;
+layout(binding = 1, r32f) uniform image2D u_unshot;
+layout(binding = 2) uniform usampler2D u_item0;
+layout(binding = 3) uniform sampler2D u_depth0;
+layout(binding = 4) uniform usampler2D u_item1;
+layout(binding = 5) uniform sampler2D u_depth1;
+
+uniform uint u_count;
+uniform int u_mode;         // 0: a patch shoots, 1: a point source shoots
+uniform int u_shadows;      // 0: nothing occludes
+uniform vec3 u_eye;         // the projection centre
+uniform vec3 u_t;
+uniform vec3 u_b;
+uniform vec3 u_n;           // shooter normal (map 0); map 1 looks along -u_n (points only)
+uniform vec3 u_p0;
+uniform vec3 u_p1;
+uniform vec3 u_p2;
+uniform vec3 u_centroid;
+uniform float u_area;       // the shooting triangle's own area
+uniform float u_dB;         // unshot exitance leaving the shooter
+uniform float u_intensity;  // isotropic point source, cd
+uniform int u_photometric;  // 1: the point source's intensity comes from `table`
+uniform vec3 u_nadir;       // its photometric frame: gamma = 0 along u_nadir, C0, C90
+uniform vec3 u_c0;
+uniform vec3 u_c90;
+uniform float u_scale;      // factor on every candela value
+uniform float u_near_factor;
+uniform float u_inv_diameter;
+uniform int u_res;
+uniform uint u_shooter;     // patch id of the shooter (its unshot is cleared)
+
+const vec2 kGauss = vec2(0.21132486540518713, 0.78867513459481287);
+
+// Index i of the table interval [x_i, x_(i+1)] holding x, among count increasing values.
+uint interval(uint first, uint count, float x) {
+    uint lo = 0u, hi = count - 1u;
+    while (hi - lo > 1u) {
+        uint mid = (lo + hi) / 2u;
+        if (table[first + mid] <= x) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
+// Intensity (cd) toward the unit world direction: the twin of scene::intensity_cd (type C
+// table, bilinear in C and gamma, 0 outside the table's gamma range).
+float intensity_toward(vec3 dir) {
+    if (u_photometric == 0) return u_intensity;
+    float z = dot(dir, u_nadir), x = dot(dir, u_c0), y = dot(dir, u_c90);
+    float gamma = degrees(atan(length(vec2(x, y)), z));
+    float c = degrees(atan(y, x));
+    c = c < 0.0 ? c + 360.0 : c;
+    uint nc = uint(table[0]), ng = uint(table[1]);
+    uint cs = 2u, gs = 2u + nc, cd = 2u + nc + ng;
+    if (!(gamma >= table[gs]) || !(gamma <= table[gs + ng - 1u])) return 0.0;
+    uint ic = interval(cs, nc, c), ig = interval(gs, ng, gamma);
+    float t = clamp((c - table[cs + ic]) / (table[cs + ic + 1u] - table[cs + ic]), 0.0, 1.0);
+    float u = clamp((gamma - table[gs + ig]) / (table[gs + ig + 1u] - table[gs + ig]), 0.0, 1.0);
+    uint a = cd + ic * ng + ig, b = cd + (ic + 1u) * ng + ig;
+    return u_scale * mix(mix(table[a], table[a + 1u], u), mix(table[b], table[b + 1u], u), t);
+}
+
+// 1 when the element at pos (normal n, region; region < 0 for virtual receivers) sees the eye.
+float visibility(vec3 pos, vec3 n, int region) {
+    vec3 d = pos - u_eye;
+    float dist = length(d);
+    vec3 dn = d / dist;
+    bool lower = u_mode == 1 && dot(dn, u_n) < 0.0;
+    vec3 nn = lower ? -u_n : u_n;
+    vec3 bb = lower ? -u_b : u_b;
+    vec2 xy = stereographic(dn, u_t, bb, nn);
+    ivec2 px = clamp(ivec2((xy * 0.5 + 0.5) * float(u_res)), ivec2(0), ivec2(u_res - 1));
+    uint id = lower ? texelFetch(u_item1, px, 0).x : texelFetch(u_item0, px, 0).x;
+    float stored = lower ? texelFetch(u_depth1, px, 0).x : texelFetch(u_depth0, px, 0).x;
+    // Slope-scaled bias: a pixel subtends 4 / (res (1 + |xy|^2)) rad; at grazing incidence the
+    // surface's own depth varies across it by that times dist / cos.
+    float pixel = 4.0 / (float(u_res) * (1.0 + dot(xy, xy)));
+    float cos_r = abs(dot(dn, n));
+    float bias = (2.0 * pixel * dist / max(cos_r, 0.05) + 1e-4) * u_inv_diameter;
+    bool own = region >= 0 && id == uint(region) + 1u;
+    bool by_depth = dist * u_inv_diameter <= stored + bias;
+    bool marked = region < 0 || ((seen[uint(region) >> 5u] >> (uint(region) & 31u)) & 1u) != 0u;
+    return (u_shadows == 0 || (marked && (own || by_depth))) ? 1.0 : 0.0;
+}
+
+uint element_index() {
+    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 64u + gl_LocalInvocationID.x;
+}
+
+#ifndef VIRTUAL
+void main() {
+    uint k = element_index();
+    if (k >= u_count) return;
+    Texel tx = texels[k];
+    Chart ch = charts[tx.chart];
+    vec3 n = ch.normal_rho.xyz;
+    float rho = ch.normal_rho.w;
+    vec3 du = ch.du.xyz, dv = ch.dv.xyz;
+    vec3 pos = ch.origin.xyz + tx.uv.x * du + tx.uv.y * dv;
+    vec2 cell = vec2(tx.i, tx.j);
+    // Culling first: texels behind the shooter's plane, in regions the projection never drew,
+    // or hidden in the item buffer skip the form factor altogether.
+    bool behind = u_mode == 0 && dot(pos - u_centroid, u_n) <= 0.0;
+    bool parts = u_mode == 1 && tx.full > 0.5;  // point shots test visibility per quarter cell
+    float vis = behind ? 0.0 : (parts ? 1.0 : visibility(pos, n, int(ch.info.x)));
+    float irradiance = 0.0;
+    if (vis == 0.0) {
+        // nothing arrives
+    } else if (u_mode == 0) {
+        // Mean form factor over the texel: 2 x 2 Gauss points of a whole cell, the centroid
+        // of a clipped one (all four points collapse onto it).
+        // Far from the shooter (beyond 8 patch sizes plus 8 cell diagonals) F is smooth across
+        // a texel and its centre value is within about (cell / r)^2 (< 5e-4) of the mean: one
+        // sample there, 2 x 2 Gauss nearer. Measured on V2 (rho = 0.8): escaped flux 2.1e-5 of
+        // emitted, as with Gauss everywhere; with the switch at 4 it was -2.0e-4.
+        float f = 0.0;
+        vec3 rc = pos - u_centroid;
+        float reach = 8.0 * (sqrt(u_area) + length(du + dv));
+        if (dot(rc, rc) > reach * reach) {
+            f = form_factor(pos, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area, u_near_factor);
+        } else {
+            for (int a = 0; a < 2; ++a) {
+                for (int b = 0; b < 2; ++b) {
+                    vec2 g = mix(tx.uv, cell + vec2(kGauss[a], kGauss[b]), tx.full);
+                    vec3 q = ch.origin.xyz + g.x * du + g.y * dv;
+                    f += 0.25 * form_factor(q, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area,
+                                            u_near_factor);
+                }
+            }
+        }
+        irradiance = u_dB * f;
+    } else {
+        // The source's flux over the cell's exact solid angle (a source 1 mm from a wall must
+        // not create energy), per unit cell area.
+        // A whole cell is split in 2 x 2 parts, each weighted by its own exact solid angle (the
+        // parts sum to the cell's): the midpoint rule for the intensity over a quarter cell.
+        // A clipped cell samples its centroid.
+        vec3 corner = ch.origin.xyz + cell.x * du + cell.y * dv;
+        float front = dot(u_eye - corner, n) > 0.0 ? 1.0 : 0.0;
+        float flux = 0.0;
+        if (tx.full > 0.5) {
+            // Each part also has its own visibility: a texel on a shadow edge is lit in part.
+            float seen = 0.0;
+            for (int a = 0; a < 2; ++a) {
+                for (int b = 0; b < 2; ++b) {
+                    vec3 sub = corner + (0.5 * float(a)) * du + (0.5 * float(b)) * dv;
+                    vec3 mid = sub + 0.25 * (du + dv);
+                    float v = visibility(mid, n, int(ch.info.x));
+                    flux += v * intensity_toward(normalize(mid - u_eye)) *
+                            solid_angle_parallelogram(u_eye, sub, 0.5 * du, 0.5 * dv);
+                    seen += v;
+                }
+            }
+            vis = seen > 0.0 ? 1.0 : 0.0;  // applied part by part above
+        } else {
+            flux = intensity_toward(normalize(pos - u_eye)) *
+                   solid_angle_parallelogram(u_eye, corner, du, dv);
+        }
+        irradiance = front * flux / length(cross(du, dv));
+    }
+    float dH = irradiance * vis;
+    ivec2 at = ivec2(ch.info.yz + uvec2(tx.i, tx.j));
+    imageStore(u_H, at, vec4(imageLoad(u_H, at).x + dH));
+    float unshot = tx.patch_id == u_shooter && u_mode == 0 ? 0.0 : imageLoad(u_unshot, at).x;
+    imageStore(u_unshot, at, vec4(unshot + rho * dH));
+    flux[k] = dH * tx.area;
+}
+#else
+void main() {
+    uint k = element_index();
+    if (k >= u_count) return;
+    vec3 pos = virtuals[k].position.xyz;
+    vec3 n = virtuals[k].normal.xyz;
+    float irradiance;
+    if (u_mode == 0) {
+        float front = dot(pos - u_centroid, u_n) > 0.0 ? 1.0 : 0.0;
+        irradiance = front * u_dB *
+                     form_factor(pos, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area, u_near_factor);
+    } else {
+        vec3 d = u_eye - pos;
+        float d2 = dot(d, d);
+        irradiance = intensity_toward(-d * inversesqrt(d2)) * max(0.0, dot(n, d) * inversesqrt(d2)) / d2;
+    }
+    // Virtual receivers neither occlude nor appear in the item buffer: depth decides.
+    float dH = irradiance > 0.0 ? irradiance * visibility(pos + 1e-5 * n, n, -1) : 0.0;
+    virtual_H[k] += dH;
+}
+#endif

@@ -1,0 +1,669 @@
+/// The OpenGL 4.5 backend. Per shot: one stereographic projection of the scene from the
+/// shooter into an item buffer (region ids + radial depth), one compute pass over texels and
+/// one over virtual receivers, a per-patch sum and a one-group reduction; 32 bytes come back.
+/// Float on the GPU, every tally summed in double on the host.
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include "egl_context.h"
+#include "exitance/gpu/gl_backend.h"
+#include "exitance/solver/form_factor.h"
+#include "exitance_shaders.h"
+
+namespace exitance::gpu {
+namespace {
+
+using glm::dvec3;
+using glm::vec3;
+
+constexpr int kLocalSize = 64;
+
+std::string info_log(GLuint object, bool program) {
+    GLint length = 0;
+    program ? glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length)
+            : glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+    std::string log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+    program ? glGetProgramInfoLog(object, length, nullptr, log.data())
+            : glGetShaderInfoLog(object, length, nullptr, log.data());
+    return log;
+}
+
+GLuint compile(GLenum stage, const std::string& name, const std::string& defines,
+               const char* body) {
+    const std::string source =
+        std::string("#version 450 core\n") + defines + shaders::common_glsl + "\n#line 1\n" + body;
+    const GLuint s = glCreateShader(stage);
+    const char* text = source.c_str();
+    glShaderSource(s, 1, &text, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        const std::string log = info_log(s, false);
+        glDeleteShader(s);
+        throw GlError(fmt::format("shader {} failed to compile:\n{}", name, log));
+    }
+    return s;
+}
+
+GLuint link(const std::string& name, std::initializer_list<GLuint> stages) {
+    const GLuint p = glCreateProgram();
+    for (GLuint s : stages) glAttachShader(p, s);
+    glLinkProgram(p);
+    for (GLuint s : stages) glDeleteShader(s);
+    GLint ok = 0;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        const std::string log = info_log(p, true);
+        glDeleteProgram(p);
+        throw GlError(fmt::format("program {} failed to link:\n{}", name, log));
+    }
+    return p;
+}
+
+GLuint compute_program(const std::string& name, const char* body, const std::string& defines = "") {
+    return link(name, {compile(GL_COMPUTE_SHADER, name, defines, body)});
+}
+
+/// Dispatches enough 64-wide groups for `count` invocations, in two dimensions (more than
+/// 65535 groups in one does nothing on llvmpipe).
+void dispatch(std::size_t count) {
+    const std::size_t groups = (count + kLocalSize - 1) / kLocalSize;
+    if (groups == 0) return;
+    const std::size_t gx = std::min<std::size_t>(groups, 65535);
+    const std::size_t gy = (groups + gx - 1) / gx;
+    glDispatchCompute(static_cast<GLuint>(gx), static_cast<GLuint>(gy), 1);
+}
+
+std::string gl_string(GLenum e) {
+    const auto* s = reinterpret_cast<const char*>(glGetString(e));
+    return s ? s : "";
+}
+
+/// An orthonormal frame (t, b, n) around n.
+void frame(const vec3& n, vec3& t, vec3& b) {
+    const vec3 helper = std::abs(n.x) < 0.9f ? vec3(1, 0, 0) : vec3(0, 1, 0);
+    t = glm::normalize(glm::cross(helper, n));
+    b = glm::cross(n, t);
+}
+
+struct GpuTexel {
+    float u, v;
+    std::uint32_t chart, patch;
+    float area, full;
+    std::uint32_t i, j;
+};
+struct GpuChart {
+    float origin[4], du[4], dv[4], normal_rho[4];
+    std::uint32_t info[4];
+};
+struct GpuResult {
+    float max_flux;
+    std::uint32_t max_index;
+    float arrived, absorbed, unshot, pad[3];
+};
+
+class GlBackend final : public solver::ShootingBackend {
+public:
+    explicit GlBackend(const GlOptions& options) : options_(options) { build_programs(); }
+    ~GlBackend() override { release(); }
+    GlBackend(const GlBackend&) = delete;
+    GlBackend& operator=(const GlBackend&) = delete;
+
+    [[nodiscard]] std::string name() const override { return "gl"; }
+    [[nodiscard]] std::string device() const override { return device_; }
+
+    void upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& receivers,
+                const solver::Band& band, const solver::BackendOptions& options) override {
+        release_scene();
+        m_ = &m;
+        opt_ = options;
+        texels_ = m.texels.size();
+        virtuals_ = receivers.size();
+        patches_ = m.patches.size();
+        diameter_ = std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
+
+        // Per-chart table: texel positions are origin + u du + v dv, nothing per texel in 3-D.
+        std::vector<GpuChart> charts(m.charts.size());
+        for (std::size_t c = 0; c < m.charts.size(); ++c) {
+            const mesh::Chart& ch = m.charts[c];
+            const mesh::Region& r = m.regions[static_cast<std::size_t>(ch.region)];
+            GpuChart& g = charts[c];
+            for (int k = 0; k < 3; ++k) {
+                g.origin[k] = float(ch.origin[k]);
+                g.du[k] = float(ch.du[k]);
+                g.dv[k] = float(ch.dv[k]);
+                g.normal_rho[k] = float(r.normal[k]);
+            }
+            g.origin[3] = g.du[3] = g.dv[3] = 0.0f;
+            g.normal_rho[3] = 0.0f;  // set from the band below (interreflection may be off)
+            g.info[0] = static_cast<std::uint32_t>(ch.region);
+            g.info[1] = g.info[2] = g.info[3] = 0;
+        }
+        pack_charts(m, charts);
+        std::vector<GpuTexel> texels(texels_);
+        std::vector<float> unshot(std::size_t(atlas_w_) * std::size_t(atlas_h_), 0.0f);
+        for (std::size_t t = 0; t < texels_; ++t) {
+            const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
+            const dvec3 rel = m.texels.position[t] - ch.origin;
+            // Chart coordinates of the centroid (in cell units).
+            const double u = glm::dot(rel, ch.du) / glm::dot(ch.du, ch.du);
+            const double v = glm::dot(rel, ch.dv) / glm::dot(ch.dv, ch.dv);
+            texels[t] = {float(u), float(v), static_cast<std::uint32_t>(r.chart),
+                         static_cast<std::uint32_t>(m.texels.patch[t]), float(m.texels.area_m2[t]),
+                         m.texels.cell_fraction[t] >= 1.0 - 1e-9 ? 1.0f : 0.0f,
+                         static_cast<std::uint32_t>(m.texels.i[t]),
+                         static_cast<std::uint32_t>(m.texels.j[t])};
+            charts[static_cast<std::size_t>(r.chart)].normal_rho[3] = float(band.rho[t]);
+            unshot[atlas_index(t)] = float(band.emission[t]);
+        }
+        std::vector<std::uint32_t> ranges(2 * patches_);
+        for (std::size_t p = 0; p < patches_; ++p) {
+            ranges[2 * p] = static_cast<std::uint32_t>(m.patches[p].first_texel);
+            ranges[2 * p + 1] = static_cast<std::uint32_t>(m.patches[p].texel_count);
+        }
+        std::vector<float> virtuals(8 * std::max<std::size_t>(virtuals_, 1), 0.0f);
+        for (std::size_t k = 0; k < virtuals_; ++k) {
+            for (int q = 0; q < 3; ++q) {
+                virtuals[8 * k + q] = float(receivers.position[k][q]);
+                virtuals[8 * k + 4 + q] = float(receivers.normal[k][q]);
+            }
+        }
+        texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
+        charts_buf_ = buffer(charts.data(), charts.size() * sizeof(GpuChart));
+        flux_buf_ = buffer(nullptr, std::max<std::size_t>(texels_, 1) * sizeof(float));
+        ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
+        virtual_H_buf_ = buffer(nullptr, std::max<std::size_t>(virtuals_, 1) * sizeof(float));
+        zero_buffer(virtual_H_buf_);
+        virtuals_buf_ = buffer(virtuals.data(), virtuals.size() * sizeof(float));
+        regions_ = m.regions.size();
+        seen_buf_ = buffer(nullptr, ((regions_ + 31) / 32 + 1) * sizeof(std::uint32_t));
+        sums_buf_ = buffer(nullptr, std::max<std::size_t>(patches_, 1) * 4 * sizeof(float));
+        result_buf_ = buffer(nullptr, sizeof(GpuResult));
+        const float no_table[2] = {0.0f, 0.0f};
+        table_buf_ = buffer(no_table, sizeof no_table);
+
+        // Irradiance and unshot atlases: R32F, each chart a rectangle of the page.
+        std::vector<float> zeros(unshot.size(), 0.0f);
+        H_tex_ = float_texture(atlas_w_, atlas_h_, zeros.data());
+        unshot_tex_ = float_texture(atlas_w_, atlas_h_, unshot.data());
+
+        // Occluders: non-indexed triangles with their region id per vertex.
+        const mesh::Occluders& occ = m.occluders;
+        std::vector<float> verts;
+        std::vector<std::uint32_t> ids;
+        for (std::size_t t = 0; t < occ.region.size(); ++t) {
+            for (int q = 0; q < 3; ++q) {
+                const glm::vec3& p = occ.vertices[occ.indices[3 * t + q]];
+                verts.insert(verts.end(), {p.x, p.y, p.z});
+                ids.push_back(static_cast<std::uint32_t>(occ.region[t]));
+            }
+        }
+        occluder_vertices_ = static_cast<GLsizei>(ids.size());
+        glCreateVertexArrays(1, &vao_);
+        vbo_ = buffer(verts.data(), verts.size() * sizeof(float));
+        ids_vbo_ = buffer(ids.data(), ids.size() * sizeof(std::uint32_t));
+        glVertexArrayVertexBuffer(vao_, 0, vbo_, 0, 3 * sizeof(float));
+        glVertexArrayAttribFormat(vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribBinding(vao_, 0, 0);
+        glEnableVertexArrayAttrib(vao_, 0);
+        glVertexArrayVertexBuffer(vao_, 1, ids_vbo_, 0, sizeof(std::uint32_t));
+        glVertexArrayAttribIFormat(vao_, 1, 1, GL_UNSIGNED_INT, 0);
+        glVertexArrayAttribBinding(vao_, 1, 1);
+        glEnableVertexArrayAttrib(vao_, 1);
+
+        for (int k = 0; k < 2; ++k) make_item_buffer(k);
+        reduce();
+        check_gl("upload");
+    }
+
+    solver::ShotTally shoot_point(const solver::PointSource& src) override {
+        const vec3 eye(src.position);
+        vec3 t, b;
+        const vec3 n(0, 0, 1);
+        frame(n, t, b);
+        begin_shot();
+        if (opt_.shadows) {
+            project(0, eye, t, b, n);
+            project(1, eye, t, -b, -n);
+        }
+        mark(1);
+        upload_table(src);
+        const auto set = [&](GLuint q) {
+            set_shooter_uniforms(q, 1, eye, t, b, n, nullptr, 0.0f);
+            set_source_uniforms(q, src);
+        };
+        glUseProgram(receive_);
+        set(receive_);
+        run_receivers(receive_, receive_virtual_, set);
+        mark(2);
+        return finish_shot(src.flux_lm);
+    }
+
+    std::pair<int, double> select_shooter() override {
+        if (last_.max_index == 0xFFFFFFFFu || last_.max_flux <= 0.0f) return {-1, 0.0};
+        return {static_cast<int>(last_.max_index), double(last_.max_flux)};
+    }
+
+    solver::ShotTally shoot_patch(int patch) override {
+        const mesh::Patch& s = m_->patches[static_cast<std::size_t>(patch)];
+        const double phi = patch == static_cast<int>(last_.max_index) ? double(last_.max_flux)
+                                                                      : patch_flux(patch);
+        const vec3 n(s.normal);
+        vec3 t, b;
+        frame(n, t, b);
+        // The projection centre sits just off the patch so its own plane falls behind it.
+        const vec3 eye = vec3(s.centroid) + float(1e-6 * diameter_) * n;
+        begin_shot();
+        if (opt_.shadows) project(0, eye, t, b, n);  // no occluder: no item buffer
+        mark(1);
+        const float dB = float(phi / s.shape_area_m2);
+        GLuint p = receive_;
+        glUseProgram(p);
+        set_shooter_uniforms(p, 0, eye, t, b, n, &s, dB);
+        glUniform1ui(glGetUniformLocation(p, "u_shooter"), static_cast<GLuint>(patch));
+        run_receivers(p, receive_virtual_, [&](GLuint q) {
+            set_shooter_uniforms(q, 0, eye, t, b, n, &s, dB);
+        });
+        mark(2);
+        return finish_shot(phi);
+    }
+
+    [[nodiscard]] double unshot_lm() override { return double(last_.unshot); }
+
+    void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
+        std::vector<float> h(std::size_t(atlas_w_) * std::size_t(atlas_h_));
+        glGetTextureImage(H_tex_, 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(h.size() * sizeof(float)),
+                          h.data());
+        texel_H.resize(texels_);
+        for (std::size_t t = 0; t < texels_; ++t) texel_H[t] = double(h[atlas_index(t)]);
+        std::vector<float> v(std::max<std::size_t>(virtuals_, 1));
+        glGetNamedBufferSubData(virtual_H_buf_, 0, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
+                                v.data());
+        virtual_H.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(virtuals_));
+        check_gl("read_irradiance");
+    }
+
+    [[nodiscard]] solver::StageTimes times() const override { return times_; }
+
+    void set_device(std::string d) { device_ = std::move(d); }
+
+private:
+    /// Shelf packing: charts sorted by height, placed left to right in rows of the page
+    /// width (at least 2048, or the widest chart). Fills each chart's atlas corner (info.yz).
+    void pack_charts(const mesh::SceneMesh& m, std::vector<GpuChart>& charts) {
+        GLint max_size = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+        int width = 2048;
+        for (const mesh::Chart& ch : m.charts) width = std::max(width, ch.nu);
+        std::vector<std::size_t> order(m.charts.size());
+        for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+            return m.charts[a].nv > m.charts[b].nv;
+        });
+        int x = 0, y = 0, row = 0;
+        chart_corner_.assign(m.charts.size(), {0, 0});
+        for (std::size_t k : order) {
+            const mesh::Chart& ch = m.charts[k];
+            if (x + ch.nu > width) {
+                x = 0;
+                y += row;
+                row = 0;
+            }
+            chart_corner_[k] = {x, y};
+            charts[k].info[1] = static_cast<std::uint32_t>(x);
+            charts[k].info[2] = static_cast<std::uint32_t>(y);
+            x += ch.nu;
+            row = std::max(row, ch.nv);
+        }
+        atlas_w_ = width;
+        atlas_h_ = std::max(1, y + row);
+        if (atlas_w_ > max_size || atlas_h_ > max_size) {
+            throw GlError(fmt::format("the texel atlas needs {} x {} texels, more than this GL's "
+                                      "{} per side; raise texel_size_m or use --backend cpu",
+                                      atlas_w_, atlas_h_, max_size));
+        }
+    }
+
+    /// Where texel t lives in the atlas, as an index into a row-major page.
+    [[nodiscard]] std::size_t atlas_index(std::size_t t) const {
+        const mesh::SceneMesh& m = *m_;
+        const int chart = m.regions[static_cast<std::size_t>(m.texels.region[t])].chart;
+        const auto [x, y] = chart_corner_[static_cast<std::size_t>(chart)];
+        return std::size_t(y + m.texels.j[t]) * std::size_t(atlas_w_) + std::size_t(x + m.texels.i[t]);
+    }
+
+    static GLuint buffer(const void* data, std::size_t bytes) {
+        GLuint b = 0;
+        glCreateBuffers(1, &b);
+        glNamedBufferStorage(b, static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+        if (data && bytes > 0) glNamedBufferSubData(b, 0, static_cast<GLsizeiptr>(bytes), data);
+        return b;
+    }
+
+    static void zero_buffer(GLuint b) {
+        const std::uint32_t zero = 0;
+        glClearNamedBufferData(b, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    }
+
+    static GLuint float_texture(int w, int h, const float* data) {
+        GLuint t = 0;
+        glCreateTextures(GL_TEXTURE_2D, 1, &t);
+        glTextureStorage2D(t, 1, GL_R32F, w, h);
+        glTextureSubImage2D(t, 0, 0, 0, w, h, GL_RED, GL_FLOAT, data);
+        return t;
+    }
+
+    void make_item_buffer(int k) {
+        const int res = options_.item_buffer_size;
+        glCreateTextures(GL_TEXTURE_2D, 1, &item_[k]);
+        glTextureStorage2D(item_[k], 1, GL_R32UI, res, res);
+        glCreateTextures(GL_TEXTURE_2D, 1, &depth_[k]);
+        glTextureStorage2D(depth_[k], 1, GL_DEPTH_COMPONENT32F, res, res);
+        glCreateFramebuffers(1, &fbo_[k]);
+        glNamedFramebufferTexture(fbo_[k], GL_COLOR_ATTACHMENT0, item_[k], 0);
+        glNamedFramebufferTexture(fbo_[k], GL_DEPTH_ATTACHMENT, depth_[k], 0);
+        if (glCheckNamedFramebufferStatus(fbo_[k], GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            throw GlError("item-buffer framebuffer is incomplete");
+        }
+    }
+
+    void build_programs() {
+        project_ = link("project", {compile(GL_VERTEX_SHADER, "project.vert", "", shaders::project_vert),
+                                    compile(GL_TESS_CONTROL_SHADER, "project.tesc", "", shaders::project_tesc),
+                                    compile(GL_TESS_EVALUATION_SHADER, "project.tese", "", shaders::project_tese),
+                                    compile(GL_FRAGMENT_SHADER, "project.frag", "", shaders::project_frag)});
+        receive_ = compute_program("receive.comp", shaders::receive_comp);
+        receive_virtual_ = compute_program("receive.comp (virtual)", shaders::receive_comp,
+                                           "#define VIRTUAL 1\n");
+        patch_sums_ = compute_program("patch_sums.comp", shaders::patch_sums_comp);
+        reduce_ = compute_program("reduce.comp", shaders::reduce_comp);
+        glGenQueries(3, queries_);
+    }
+
+    void begin_shot() {
+        zero_buffer(seen_buf_);
+        mark(0);
+    }
+
+    void mark(int k) { glQueryCounter(queries_[k], GL_TIMESTAMP); }
+
+    /// Renders the scene stereographically from `eye` into item buffer k.
+    void project(int k, const vec3& eye, const vec3& t, const vec3& b, const vec3& n) {
+        const int res = options_.item_buffer_size;
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo_[k]);
+        glViewport(0, 0, res, res);
+        const GLuint zero[4] = {0, 0, 0, 0};
+        glClearBufferuiv(GL_COLOR, 0, zero);
+        const float one = 1.0f;
+        glClearBufferfv(GL_DEPTH, 0, &one);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDisable(GL_CULL_FACE);  // occluders block from both sides
+        glEnable(GL_CLIP_DISTANCE0);
+        glUseProgram(project_);
+        glUniform3fv(glGetUniformLocation(project_, "u_eye"), 1, &eye.x);
+        glUniform3fv(glGetUniformLocation(project_, "u_t"), 1, &t.x);
+        glUniform3fv(glGetUniformLocation(project_, "u_b"), 1, &b.x);
+        glUniform3fv(glGetUniformLocation(project_, "u_n"), 1, &n.x);
+        glUniform1f(glGetUniformLocation(project_, "u_inv_diameter"), float(1.0 / diameter_));
+        glUniform1f(glGetUniformLocation(project_, "u_max_angle"), float(std::sqrt(8.0 / res)));
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, seen_buf_);
+        glBindVertexArray(vao_);
+        glPatchParameteri(GL_PATCH_VERTICES, 3);
+        glDrawArrays(GL_PATCHES, 0, occluder_vertices_);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+    }
+
+    /// The source's candela table as floats: nC, nG, C angles, gamma angles, cd (c-major).
+    void upload_table(const solver::PointSource& src) {
+        std::vector<float> t{0.0f, 0.0f};
+        if (src.photometry) {
+            const scene::Photometry& ph = *src.photometry;
+            t = {float(ph.c_deg.size()), float(ph.gamma_deg.size())};
+            for (double c : ph.c_deg) t.push_back(float(c));
+            for (double g : ph.gamma_deg) t.push_back(float(g));
+            for (double v : ph.cd) t.push_back(float(v));
+        }
+        if (table_buf_) glDeleteBuffers(1, &table_buf_);
+        table_buf_ = buffer(t.data(), t.size() * sizeof(float));
+    }
+
+    void set_source_uniforms(GLuint p, const solver::PointSource& src) {
+        glUniform1f(glGetUniformLocation(p, "u_intensity"), float(src.flux_lm / (4.0 * solver::kPi)));
+        glUniform1i(glGetUniformLocation(p, "u_photometric"), src.photometry ? 1 : 0);
+        const vec3 nadir(src.frame.nadir), c0(src.frame.c0), c90(src.frame.c90);
+        glUniform3fv(glGetUniformLocation(p, "u_nadir"), 1, &nadir.x);
+        glUniform3fv(glGetUniformLocation(p, "u_c0"), 1, &c0.x);
+        glUniform3fv(glGetUniformLocation(p, "u_c90"), 1, &c90.x);
+        glUniform1f(glGetUniformLocation(p, "u_scale"), float(src.intensity_scale));
+    }
+
+    void set_shooter_uniforms(GLuint p, int mode, const vec3& eye, const vec3& t, const vec3& b,
+                              const vec3& n, const mesh::Patch* s, float dB) {
+        glUniform1i(glGetUniformLocation(p, "u_mode"), mode);
+        glUniform1i(glGetUniformLocation(p, "u_shadows"), opt_.shadows ? 1 : 0);
+        glUniform3fv(glGetUniformLocation(p, "u_eye"), 1, &eye.x);
+        glUniform3fv(glGetUniformLocation(p, "u_t"), 1, &t.x);
+        glUniform3fv(glGetUniformLocation(p, "u_b"), 1, &b.x);
+        glUniform3fv(glGetUniformLocation(p, "u_n"), 1, &n.x);
+        glUniform1f(glGetUniformLocation(p, "u_inv_diameter"), float(1.0 / diameter_));
+        glUniform1i(glGetUniformLocation(p, "u_res"), options_.item_buffer_size);
+        glUniform1f(glGetUniformLocation(p, "u_near_factor"), float(opt_.near_factor));
+        if (s) {
+            const vec3 p0(s->p[0]), p1(s->p[1]), p2(s->p[2]), c(s->centroid);
+            glUniform3fv(glGetUniformLocation(p, "u_p0"), 1, &p0.x);
+            glUniform3fv(glGetUniformLocation(p, "u_p1"), 1, &p1.x);
+            glUniform3fv(glGetUniformLocation(p, "u_p2"), 1, &p2.x);
+            glUniform3fv(glGetUniformLocation(p, "u_centroid"), 1, &c.x);
+            glUniform1f(glGetUniformLocation(p, "u_area"), float(s->shape_area_m2));
+            glUniform1f(glGetUniformLocation(p, "u_dB"), dB);
+        } else {
+            glUniform1ui(glGetUniformLocation(p, "u_shooter"), 0xFFFFFFFFu);
+        }
+    }
+
+    template <class SetVirtual>
+    void run_receivers(GLuint texel_program, GLuint virtual_program, SetVirtual&& set_virtual) {
+        bind_common();
+        glUniform1ui(glGetUniformLocation(texel_program, "u_count"), static_cast<GLuint>(texels_));
+        dispatch(texels_);
+        if (virtuals_ > 0) {
+            glUseProgram(virtual_program);
+            set_virtual(virtual_program);
+            glUniform1ui(glGetUniformLocation(virtual_program, "u_count"),
+                         static_cast<GLuint>(virtuals_));
+            dispatch(virtuals_);
+        }
+        glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+    }
+
+    void bind_common() {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, texels_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, charts_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, flux_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, ranges_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, virtual_H_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, seen_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, virtuals_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, sums_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, result_buf_);
+        if (table_buf_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, table_buf_);
+        glBindImageTexture(0, H_tex_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32F);
+        glBindImageTexture(1, unshot_tex_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32F);
+        glBindTextureUnit(2, item_[0]);
+        glBindTextureUnit(3, depth_[0]);
+        glBindTextureUnit(4, item_[1]);
+        glBindTextureUnit(5, depth_[1]);
+    }
+
+    /// Per-patch sums and the reduction; reads the 32-byte result back.
+    void reduce() {
+        bind_common();
+        glUseProgram(patch_sums_);
+        glUniform1ui(glGetUniformLocation(patch_sums_, "u_patches"), static_cast<GLuint>(patches_));
+        dispatch(patches_);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        glUseProgram(reduce_);
+        glUniform1ui(glGetUniformLocation(reduce_, "u_patches"), static_cast<GLuint>(patches_));
+        glDispatchCompute(1, 1, 1);
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        glGetNamedBufferSubData(result_buf_, 0, sizeof(GpuResult), &last_);
+    }
+
+    /// Zeroes this shot's flux for texels the shot did not reach is not needed: the receive
+    /// pass writes every texel's flux each shot.
+    solver::ShotTally finish_shot(double shot_lm) {
+        reduce();
+        GLuint64 t[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k) glGetQueryObjectui64v(queries_[k], GL_QUERY_RESULT, &t[k]);
+        times_.projection += double(t[1] - t[0]) * 1e-9;
+        times_.form_factor += double(t[2] - t[1]) * 1e-9;
+        solver::ShotTally tally;
+        tally.shot_lm = shot_lm;
+        tally.arrived_lm = double(last_.arrived);
+        tally.absorbed_lm = double(last_.absorbed);
+        tally.reflected_lm = tally.arrived_lm - tally.absorbed_lm;
+        return tally;
+    }
+
+    /// Unshot flux of one patch, read back (only when the caller shoots a patch other than
+    /// the one the last reduction chose).
+    double patch_flux(int patch) {
+        float s[4];
+        glGetNamedBufferSubData(sums_buf_, static_cast<GLintptr>(patch) * 4 * sizeof(float),
+                                4 * sizeof(float), s);
+        return double(s[0]);
+    }
+
+    static void check_gl(const char* where) {
+        const GLenum e = glGetError();
+        if (e != GL_NO_ERROR) throw GlError(fmt::format("OpenGL error 0x{:x} in {}", e, where));
+    }
+
+    void release_scene() {
+        const GLuint buffers[] = {texels_buf_, charts_buf_, flux_buf_, ranges_buf_, virtual_H_buf_,
+                                  virtuals_buf_, seen_buf_, sums_buf_, result_buf_, vbo_, ids_vbo_,
+                                  table_buf_};
+        glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
+        texels_buf_ = charts_buf_ = flux_buf_ = ranges_buf_ = virtual_H_buf_ = virtuals_buf_ =
+            seen_buf_ = sums_buf_ = result_buf_ = vbo_ = ids_vbo_ = table_buf_ = 0;
+        const GLuint textures[] = {H_tex_, unshot_tex_, item_[0], item_[1], depth_[0], depth_[1]};
+        glDeleteTextures(static_cast<GLsizei>(std::size(textures)), textures);
+        H_tex_ = unshot_tex_ = item_[0] = item_[1] = depth_[0] = depth_[1] = 0;
+        glDeleteFramebuffers(2, fbo_);
+        fbo_[0] = fbo_[1] = 0;
+        if (vao_) glDeleteVertexArrays(1, &vao_);
+        vao_ = 0;
+    }
+
+    void release() {
+        release_scene();
+        for (GLuint p : {project_, receive_, receive_virtual_, patch_sums_, reduce_}) glDeleteProgram(p);
+        glDeleteQueries(3, queries_);
+    }
+
+    GlOptions options_;
+    std::string device_;
+    const mesh::SceneMesh* m_ = nullptr;
+    solver::BackendOptions opt_;
+    std::size_t texels_ = 0, virtuals_ = 0, patches_ = 0, regions_ = 0;
+    double diameter_ = 1.0;
+    int atlas_w_ = 1, atlas_h_ = 1;
+    std::vector<std::pair<int, int>> chart_corner_;
+    GLuint project_ = 0, receive_ = 0, receive_virtual_ = 0, patch_sums_ = 0, reduce_ = 0;
+    GLuint texels_buf_ = 0, charts_buf_ = 0, flux_buf_ = 0, ranges_buf_ = 0, virtual_H_buf_ = 0,
+           virtuals_buf_ = 0, seen_buf_ = 0, sums_buf_ = 0, result_buf_ = 0, vbo_ = 0, ids_vbo_ = 0,
+           table_buf_ = 0;
+    GLuint H_tex_ = 0, unshot_tex_ = 0, item_[2] = {0, 0}, depth_[2] = {0, 0}, fbo_[2] = {0, 0};
+    GLuint vao_ = 0;
+    GLsizei occluder_vertices_ = 0;
+    GLuint queries_[3] = {0, 0, 0};
+    GpuResult last_{};
+    solver::StageTimes times_;
+};
+
+/// The backend owns its context: EGL first, then the GL objects.
+class OwningGlBackend final : public solver::ShootingBackend {
+public:
+    explicit OwningGlBackend(const GlOptions& options)
+        : context_(std::make_unique<EglContext>()), backend_(std::make_unique<GlBackend>(options)) {
+        backend_->set_device(fmt::format("{} ({}, {})", gl_string(GL_RENDERER), gl_string(GL_VERSION),
+                                         context_->platform()));
+    }
+    ~OwningGlBackend() override { backend_.reset(); }
+    OwningGlBackend(const OwningGlBackend&) = delete;
+    OwningGlBackend& operator=(const OwningGlBackend&) = delete;
+
+    [[nodiscard]] std::string name() const override { return backend_->name(); }
+    [[nodiscard]] std::string device() const override { return backend_->device(); }
+    void upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r, const solver::Band& b,
+                const solver::BackendOptions& o) override {
+        backend_->upload(m, r, b, o);
+    }
+    solver::ShotTally shoot_point(const solver::PointSource& s) override { return backend_->shoot_point(s); }
+    std::pair<int, double> select_shooter() override { return backend_->select_shooter(); }
+    solver::ShotTally shoot_patch(int p) override { return backend_->shoot_patch(p); }
+    [[nodiscard]] double unshot_lm() override { return backend_->unshot_lm(); }
+    void read_irradiance(std::vector<double>& h, std::vector<double>& v) override {
+        backend_->read_irradiance(h, v);
+    }
+    [[nodiscard]] solver::StageTimes times() const override { return backend_->times(); }
+
+private:
+    std::unique_ptr<EglContext> context_;
+    std::unique_ptr<GlBackend> backend_;
+};
+
+}  // namespace
+
+GlInfo probe_gl() {
+    EglContext ctx;
+    return {ctx.platform(), gl_string(GL_VENDOR), gl_string(GL_RENDERER), gl_string(GL_VERSION)};
+}
+
+std::unique_ptr<solver::ShootingBackend> make_gl_backend(const GlOptions& options) {
+    return std::make_unique<OwningGlBackend>(options);
+}
+
+std::vector<glm::vec4> evaluate_kernels(const std::vector<KernelProbe>& probes) {
+    EglContext ctx;
+    const GLuint program = compute_program("kernel_probe.comp", shaders::kernel_probe_comp);
+    std::vector<float> in(20 * std::max<std::size_t>(probes.size(), 1), 0.0f);
+    for (std::size_t k = 0; k < probes.size(); ++k) {
+        const KernelProbe& p = probes[k];
+        const glm::vec3 v[5] = {p.r, p.n, p.p[0], p.p[1], p.p[2]};
+        for (int q = 0; q < 5; ++q) std::memcpy(&in[20 * k + 4 * q], &v[q].x, 3 * sizeof(float));
+        in[20 * k + 19] = p.near_factor;
+    }
+    GLuint bufs[2];
+    glCreateBuffers(2, bufs);
+    glNamedBufferStorage(bufs[0], static_cast<GLsizeiptr>(in.size() * sizeof(float)), in.data(), 0);
+    std::vector<glm::vec4> out(probes.size());
+    glNamedBufferStorage(bufs[1], static_cast<GLsizeiptr>(std::max<std::size_t>(out.size(), 1) * 16),
+                         nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glUseProgram(program);
+    glUniform1ui(glGetUniformLocation(program, "u_count"), static_cast<GLuint>(probes.size()));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, bufs[0]);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, bufs[1]);
+    glDispatchCompute(static_cast<GLuint>((probes.size() + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    glGetNamedBufferSubData(bufs[1], 0, static_cast<GLsizeiptr>(out.size() * 16), out.data());
+    glDeleteBuffers(2, bufs);
+    glDeleteProgram(program);
+    return out;
+}
+
+}  // namespace exitance::gpu

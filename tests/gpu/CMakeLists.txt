@@ -1,0 +1,1 @@
+exitance_test(gpu_test SOURCES kernel_test.cpp LIBS exitance::gpu LABEL gl)

@@ -1,0 +1,584 @@
+// Photometry files: IES LM-63 and EULUMDAT read into one type C table, symmetry expansion,
+// the luminaire frame, the flux integral, and one negative test per malformed-file path with
+// its exact "file:line: error: message" text.
+
+#include "exitance/scene/photometry.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <glm/geometric.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "exitance/scene/case.h"
+
+namespace exitance::scene {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = std::numbers::pi;
+
+class TempDir {
+public:
+    TempDir() {
+        static std::atomic<int> counter{0};
+        path_ =
+            fs::temp_directory_path() / ("exitance_photometry_test_" + std::to_string(::getpid()) +
+                                         "_" + std::to_string(counter++));
+        fs::create_directories(path_);
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    [[nodiscard]] const fs::path& path() const { return path_; }
+    fs::path write(const std::string& name, const std::string& text) const {
+        const fs::path p = path_ / name;
+        std::ofstream(p, std::ios::binary) << text;
+        return p;
+    }
+
+private:
+    fs::path path_;
+};
+
+std::string source(const std::string& rel) { return std::string(EXITANCE_SOURCE_DIR) + "/" + rel; }
+
+using Shape = std::function<double(double c_deg, double g_deg)>;
+
+std::vector<double> steps(double from, double to, double step) {
+    std::vector<double> out;
+    for (double a = from; a <= to + 1e-9; a += step) out.push_back(a);
+    return out;
+}
+
+/// An LM-63-2002 file of `shape` sampled at the given horizontal angles, gamma 0..180 by 5.
+std::string ies_text(const Shape& shape, const std::vector<double>& cs,
+                     const std::string& tilt = "TILT=NONE", const std::string& lumens = "-1",
+                     const std::string& factors = "1.0 1.0 0.0",
+                     const std::string& multiplier = "1") {
+    const std::vector<double> gs = steps(0, 180, 5);
+    std::string s = "IESNA:LM-63-2002\n[TEST] unit test\n" + tilt + "\n";
+    s += fmt::format("1 {} {} {} {} 1 2 0 0 0\n{}\n", lumens, multiplier, gs.size(), cs.size(),
+                     factors);
+    for (double g : gs) s += fmt::format("{} ", g);
+    s += "\n";
+    for (double c : cs) s += fmt::format("{} ", c);
+    s += "\n";
+    for (double c : cs) {
+        for (double g : gs) s += fmt::format("{:.17g} ", shape(c, g));
+        s += "\n";
+    }
+    return s;
+}
+
+/// An EULUMDAT file of `shape` (cd) with Mc = 24 planes, Ng = 37 angles, lamp flux 2000 lm.
+std::string ldt_text(const Shape& shape, int isym, double lorl = 100.0) {
+    const double flux = 2000.0;
+    const std::vector<double> cs = steps(0, 345, 15), gs = steps(0, 180, 5);
+    std::string s =
+        fmt::format("test\n1\n{}\n24\n15\n37\n5\nrep\nname\nnum\nfile.ldt\ndate\n", isym);
+    for (int k = 0; k < 9; ++k) s += "0\n";
+    s += fmt::format("100\n{}\n1\n0\n1\n1\nLED\n{}\n3000\n80\n20\n", lorl, flux);
+    for (int k = 0; k < 10; ++k) s += "0.5\n";
+    for (double c : cs) s += fmt::format("{}\n", c);
+    for (double g : gs) s += fmt::format("{}\n", g);
+    std::vector<double> planes;
+    switch (isym) {
+        case 0:
+            planes = cs;
+            break;
+        case 1:
+            planes = {0};
+            break;
+        case 2:
+            planes = steps(0, 180, 15);
+            break;
+        case 3:
+            planes = steps(90, 270, 15);
+            break;
+        default:
+            planes = steps(0, 90, 15);
+            break;
+    }
+    for (double c : planes) {
+        for (double g : gs) s += fmt::format("{:.17g}\n", shape(c, g) * 1000.0 / flux);
+    }
+    return s;
+}
+
+double lambert(double, double g) {
+    return g <= 90.0 ? 1000.0 * std::max(0.0, std::cos(g * kPi / 180)) : 0.0;
+}
+/// Quadrant symmetric (about C0-C180 and C90-C270) but not rotationally symmetric.
+double quadrant_shape(double c, double g) {
+    return lambert(c, g) * (1.0 + 0.5 * std::cos(2 * c * kPi / 180));
+}
+/// Symmetric about the C0-C180 plane only.
+double bilateral_0_180(double c, double g) {
+    return lambert(c, g) * (1.0 + 0.5 * std::cos(c * kPi / 180));
+}
+/// Symmetric about the C90-C270 plane only.
+double bilateral_90_270(double c, double g) {
+    return lambert(c, g) * (1.0 + 0.5 * std::sin(c * kPi / 180));
+}
+
+Photometry ies(const TempDir& d, const std::string& text, const std::string& name = "t.ies") {
+    return load_photometry(d.write(name, text));
+}
+
+/// The largest |a - b| over directions on a 7 x 7 degree lattice, relative to b's peak.
+double max_difference(const Photometry& a, const Photometry& b) {
+    double worst = 0.0, peak = 0.0;
+    for (double c = 0.0; c < 360.0; c += 7.0) {
+        for (double g = 0.0; g <= 180.0; g += 7.0) {
+            worst = std::max(worst, std::abs(intensity_cd(a, c, g) - intensity_cd(b, c, g)));
+            peak = std::max(peak, intensity_cd(b, c, g));
+        }
+    }
+    return worst / peak;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading and the flux integral
+
+TEST(Photometry, V5FilesReadAsTheSameLambertianTable) {
+    const Photometry a = load_photometry(source("cases/validation/v5_lambertian.ies"));
+    const Photometry b = load_photometry(source("cases/validation/v5_lambertian.ldt"));
+    EXPECT_EQ(a.standard, "LM-63-2002");
+    EXPECT_EQ(a.symmetry, PhotometrySymmetry::rotational);
+    EXPECT_EQ(b.symmetry, PhotometrySymmetry::rotational);
+    EXPECT_NEAR(intensity_cd(a, 0, 0), 1000.0, 1e-9);
+    EXPECT_NEAR(intensity_cd(b, 123, 0), 1000.0, 1e-3);  // 6-decimal cd/klm in the file
+    // The bilinear interpolant of cos at 5 degrees integrates to pi I0 (1 - dg^2/12 + ...):
+    // 6.3e-4 below 3141.59 lm.
+    const double dg = 5.0 * kPi / 180.0;
+    EXPECT_NEAR(a.flux_lm, kPi * 1000.0 * (1.0 - dg * dg / 12.0), 0.05);
+    EXPECT_NEAR(b.flux_lm / a.flux_lm, 1.0, 1e-7);
+    // The IES file rounds to 1e-4 cd, the EULUMDAT one to 1e-6 cd/klm: 5e-8 of the peak.
+    EXPECT_LT(max_difference(b, a), 1e-7);
+    ASSERT_TRUE(a.lamp_flux_lm);
+    EXPECT_NEAR(*a.lamp_flux_lm, 3141.5927, 1e-9);
+    ASSERT_TRUE(b.stated_flux_lm);
+    EXPECT_NEAR(*b.stated_flux_lm, 3141.5927, 1e-9);
+}
+
+TEST(Photometry, ExampleFilesAgreeWithTheFluxTheyState) {
+    // Written by scripts/make_photometry.py: a cos^2.5 downlight scaled to 3000 lm, and a linear
+    // pendant scaled to 4000 lm by a fine midpoint quadrature of its formula. Sampled at 5
+    // degrees, the bilinear tables integrate within 0.2 % of those (cos^2.5 falls to 0 at 90
+    // degrees, where linear interpolation overestimates it most).
+    const Photometry down = load_photometry(source("cases/office/downlight.ies"));
+    EXPECT_EQ(down.symmetry, PhotometrySymmetry::rotational);
+    EXPECT_NEAR(down.flux_lm / 3000.0, 1.0, 2e-3);
+    EXPECT_NEAR(intensity_cd(down, 0, 0), 3000.0 * 3.5 / (2 * kPi), 1e-3);
+    const Photometry lin = load_photometry(source("cases/office/linear.ldt"));
+    EXPECT_EQ(lin.symmetry, PhotometrySymmetry::quadrant);
+    ASSERT_TRUE(lin.stated_flux_lm);
+    EXPECT_NEAR(lin.flux_lm / *lin.stated_flux_lm, 1.0, 2e-3);
+    // Transverse (C0) wider than axial (C90) at 60 degrees; 15 % goes up.
+    EXPECT_GT(intensity_cd(lin, 0, 60), 1.5 * intensity_cd(lin, 90, 60));
+    EXPECT_GT(intensity_cd(lin, 0, 180), 0.0);
+    const Case office = load_case(source("cases/office/office.toml"));
+    EXPECT_TRUE(office.warnings.empty());
+    const auto inst = office.luminaire_instances();
+    ASSERT_EQ(inst.size(), 6u);
+    for (const LuminaireInstance& l : inst) EXPECT_DOUBLE_EQ(l.flux_lm, down.flux_lm);
+}
+
+TEST(Photometry, FluxIntegralIsExactForTheBilinearInterpolant) {
+    // Constant 100 cd everywhere: exactly 400 pi lm whatever the angle steps.
+    TempDir d;
+    const Photometry p = ies(d, ies_text([](double, double) { return 100.0; }, {0, 90}));
+    EXPECT_NEAR(p.flux_lm, 400.0 * kPi, 1e-9);
+    // A midpoint sum on a fine lattice converges to the same closed form (error ~ h^2).
+    const Photometry q = ies(d, ies_text(quadrant_shape, steps(0, 90, 15)), "q.ies");
+    double sum = 0.0;
+    const int n = 720;
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            const double c = 360.0 * (i + 0.5) / n, g = 180.0 * (j + 0.5) / n;
+            sum += intensity_cd(q, c, g) * std::sin(g * kPi / 180) * (2 * kPi / n) * (kPi / n);
+        }
+    }
+    EXPECT_NEAR(sum / q.flux_lm, 1.0, 1e-5);
+}
+
+TEST(Photometry, FactorsOfTheFileScaleEveryCandela) {
+    TempDir d;
+    // 2002: candela multiplier and ballast factor apply; the second field is "future use".
+    const Photometry p =
+        ies(d, ies_text(lambert, {0}, "TILT=NONE", "1000", "0.9 0.5 10", "2"), "a.ies");
+    EXPECT_NEAR(intensity_cd(p, 0, 0), 1000.0 * 2 * 0.9, 1e-9);
+    ASSERT_TRUE(p.lamp_flux_lm);
+    EXPECT_DOUBLE_EQ(*p.lamp_flux_lm, 1000.0);
+    // 1995: the ballast-lamp photometric factor applies too.
+    std::string text = ies_text(lambert, {0}, "TILT=NONE", "1000", "0.9 0.5 10", "2");
+    text.replace(0, 16, "IESNA:LM-63-1995");
+    const Photometry q = ies(d, text, "b.ies");
+    EXPECT_EQ(q.standard, "LM-63-1995");
+    EXPECT_NEAR(intensity_cd(q, 0, 0), 1000.0 * 2 * 0.9 * 0.5, 1e-9);
+    // Absolute photometry: no lamp flux.
+    const Photometry r = ies(d, ies_text(lambert, {0}), "c.ies");
+    EXPECT_FALSE(r.lamp_flux_lm);
+    // 1991 and 2019 format lines.
+    text = ies_text(lambert, {0});
+    text.replace(0, 16, "IESNA91");
+    EXPECT_EQ(ies(d, text, "d.ies").standard, "LM-63-1991");
+    text = ies_text(lambert, {0});
+    text.replace(0, 16, "IES:LM-63-2019");
+    EXPECT_EQ(ies(d, text, "e.ies").standard, "LM-63-2019");
+    // EULUMDAT: cd/klm times the lamp flux / 1000.
+    const Photometry l = load_photometry(d.write("f.ldt", ldt_text(lambert, 1)));
+    EXPECT_NEAR(intensity_cd(l, 0, 0), 1000.0, 1e-9);
+}
+
+TEST(Photometry, TiltIncludedOrFromAFile) {
+    TempDir d;
+    const Photometry p = ies(d, ies_text(lambert, {0}, "TILT=INCLUDE\n1\n3\n0 45 90\n1 0.8 0.5"));
+    ASSERT_TRUE(p.tilt);
+    EXPECT_EQ(p.tilt->lamp_geometry, 1);
+    EXPECT_DOUBLE_EQ(tilt_factor(p, 0), 1.0);
+    EXPECT_DOUBLE_EQ(tilt_factor(p, 22.5), 0.9);
+    EXPECT_DOUBLE_EQ(tilt_factor(p, 120), 0.5);  // clamped to the table's end
+    EXPECT_NEAR(intensity_cd(p, 0, 0), 1000.0, 1e-9);
+    d.write("lamp.tlt", "2\n2\n0 90\n1 0.6\n");
+    const Photometry q = ies(d, ies_text(lambert, {0}, "TILT=lamp.tlt"), "q.ies");
+    ASSERT_TRUE(q.tilt);
+    EXPECT_EQ(q.tilt->lamp_geometry, 2);
+    EXPECT_DOUBLE_EQ(tilt_factor(q, 45), 0.8);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Symmetry: every flag expands to the same full table
+
+TEST(Photometry, EverySymmetryFlagExpandsToTheSameTable) {
+    TempDir d;
+    int n = 0;
+    const auto file = [&](const std::string& text, const char* ext) {
+        return load_photometry(d.write(fmt::format("f{}.{}", n++, ext), text));
+    };
+    // Rotational: IES one plane, 0..90, 0..180, 0..360; EULUMDAT Isym 1, 4, 2, 3, 0.
+    const Photometry rot = file(ies_text(lambert, {0}), "ies");
+    EXPECT_EQ(rot.symmetry, PhotometrySymmetry::rotational);
+    for (const auto& cs :
+         {steps(0, 90, 15), steps(0, 180, 15), steps(0, 360, 15), steps(90, 270, 15)}) {
+        EXPECT_LT(max_difference(file(ies_text(lambert, cs), "ies"), rot), 1e-12);
+    }
+    for (int isym : {0, 1, 2, 3, 4}) {
+        EXPECT_LT(max_difference(file(ldt_text(lambert, isym), "ldt"), rot), 1e-12) << isym;
+    }
+    // Quadrant symmetric: IES 0..90, 0..180, 90..270, 0..360 (and 0..345); Isym 4, 2, 3, 0.
+    const Photometry full = file(ies_text(quadrant_shape, steps(0, 360, 15)), "ies");
+    EXPECT_EQ(full.symmetry, PhotometrySymmetry::none);
+    EXPECT_GT(intensity_cd(full, 0, 45), 1.4 * intensity_cd(full, 90, 45));  // not rotational
+    const Photometry quad = file(ies_text(quadrant_shape, steps(0, 90, 15)), "ies");
+    EXPECT_EQ(quad.symmetry, PhotometrySymmetry::quadrant);
+    EXPECT_LT(max_difference(quad, full), 1e-12);
+    EXPECT_LT(max_difference(file(ies_text(quadrant_shape, steps(0, 180, 15)), "ies"), full),
+              1e-12);
+    const Photometry b90 = file(ies_text(quadrant_shape, steps(90, 270, 15)), "ies");
+    EXPECT_EQ(b90.symmetry, PhotometrySymmetry::bilateral_90_270);
+    EXPECT_LT(max_difference(b90, full), 1e-12);
+    EXPECT_LT(max_difference(file(ies_text(quadrant_shape, steps(0, 345, 15)), "ies"), full),
+              1e-12);
+    for (int isym : {0, 2, 3, 4}) {
+        EXPECT_LT(max_difference(file(ldt_text(quadrant_shape, isym), "ldt"), full), 1e-12) << isym;
+    }
+    // Symmetric about one plane only: the other flags would get it wrong, these must not.
+    const Photometry f0 = file(ies_text(bilateral_0_180, steps(0, 360, 15)), "ies");
+    EXPECT_LT(max_difference(file(ies_text(bilateral_0_180, steps(0, 180, 15)), "ies"), f0), 1e-12);
+    EXPECT_LT(max_difference(file(ldt_text(bilateral_0_180, 2), "ldt"), f0), 1e-12);
+    EXPECT_LT(max_difference(file(ldt_text(bilateral_0_180, 0), "ldt"), f0), 1e-12);
+    const Photometry f90 = file(ies_text(bilateral_90_270, steps(0, 360, 15)), "ies");
+    EXPECT_LT(max_difference(file(ies_text(bilateral_90_270, steps(90, 270, 15)), "ies"), f90),
+              1e-12);
+    EXPECT_LT(max_difference(file(ldt_text(bilateral_90_270, 3), "ldt"), f90), 1e-12);
+    // And a wrong reading would show: the C0-C180 file is not symmetric about C90-C270.
+    EXPECT_GT(max_difference(f0, f90), 0.1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The luminaire frame
+
+TEST(LuminaireFrame, DownwardAimPutsC0AlongXAndC90AlongY) {
+    TempDir d;
+    // 4 planes of distinct strength: C0 1, C90 0.5, C180 0.25, C270 0.125.
+    const Shape shape = [](double c, double g) {
+        const double f = c < 45 ? 1.0 : c < 135 ? 0.5 : c < 225 ? 0.25 : c < 315 ? 0.125 : 1.0;
+        return lambert(c, g) * f;
+    };
+    const Photometry p = ies(d, ies_text(shape, {0, 90, 180, 270, 360}));
+    const LuminaireFrame down = luminaire_frame({0, 0, -1}, 0.0);
+    const double s = std::sqrt(0.5);  // 45 degrees from nadir: a knot of the table
+    EXPECT_NEAR(intensity_cd(p, down, {s, 0, -s}), 1000 * s, 1e-9);
+    EXPECT_NEAR(intensity_cd(p, down, {0, s, -s}), 500 * s, 1e-9);
+    EXPECT_NEAR(intensity_cd(p, down, {-s, 0, -s}), 250 * s, 1e-9);
+    EXPECT_NEAR(intensity_cd(p, down, {0, -s, -s}), 125 * s, 1e-9);
+    EXPECT_NEAR(intensity_cd(p, down, {0, 0, -1}), 1000, 1e-9);
+    EXPECT_NEAR(intensity_cd(p, down, {0, 0, 1}), 0, 1e-12);
+    // rotation_deg turns C0 toward C90: at 90, C0 lies along +y and C90 along -x.
+    const LuminaireFrame turned = luminaire_frame({0, 0, -1}, 90.0);
+    EXPECT_NEAR(intensity_cd(p, turned, {0, s, -s}), 1000 * s, 1e-9);
+    EXPECT_NEAR(intensity_cd(p, turned, {-s, 0, -s}), 500 * s, 1e-9);
+    // Aimed along +x: nadir +x, C90 stays +y, C0 tilts up to +z.
+    const LuminaireFrame side = luminaire_frame({1, 0, 0}, 0.0);
+    EXPECT_NEAR(glm::length(side.nadir - glm::dvec3(1, 0, 0)), 0, 1e-12);
+    EXPECT_NEAR(glm::length(side.c0 - glm::dvec3(0, 0, 1)), 0, 1e-12);
+    EXPECT_NEAR(glm::length(side.c90 - glm::dvec3(0, 1, 0)), 0, 1e-12);
+    // Straight up: a half turn about x.
+    const LuminaireFrame up = luminaire_frame({0, 0, 1}, 0.0);
+    EXPECT_NEAR(glm::length(up.c90 - glm::dvec3(0, -1, 0)), 0, 1e-12);
+    for (const LuminaireFrame& f : {down, turned, side, up, luminaire_frame({1, 2, -3}, 33.0)}) {
+        EXPECT_NEAR(glm::dot(f.c0, f.nadir), 0, 1e-12);
+        EXPECT_NEAR(glm::dot(f.c90, f.nadir), 0, 1e-12);
+        EXPECT_NEAR(glm::length(glm::cross(f.c0, f.c90) + f.nadir), 0, 1e-12);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Malformed files: "file:line: error: message"
+
+struct BadFile {
+    const char* name;
+    const char* file;  ///< written as bad.ies / bad.ldt
+    std::string text;
+    std::string expected;         ///< "bad.ies" is replaced by the full path, "DIR" by the folder
+    std::string extra_name = {};  ///< a second file beside it (a tilt file)
+    std::string extra_text = {};
+};
+
+std::string lines_upto(const std::string& text, int n) {
+    std::size_t at = 0;
+    for (int k = 0; k < n; ++k) at = text.find('\n', at) + 1;
+    return text.substr(0, at);
+}
+
+std::string replace_line(const std::string& text, int line, const std::string& with) {
+    const std::string head = lines_upto(text, line - 1);
+    const std::size_t end = text.find('\n', head.size());
+    return head + with + text.substr(end);
+}
+
+std::vector<BadFile> bad_files() {
+    const std::string lam = ies_text(lambert, {0});  // candela row on line 8
+    const std::string ldt = ldt_text(lambert, 1);    // intensities from line 104
+    return {
+        {"ies_truncated", "bad.ies", lines_upto(lam, 7) + "1000 996\n",
+         "bad.ies:8: error: the file ends early: expected candela value at C = 0, gamma = 10 "
+         "degrees (3 of 1 x 37)"},
+        {"ies_extra_values", "bad.ies", lam + "0 0\n",
+         "bad.ies:9: error: 2 values after the candela table of 1 horizontal x 37 vertical "
+         "angles: do the counts match the data?"},
+        {"ies_wrong_count", "bad.ies", replace_line(lam, 4, "1 -1 1 19 1 1 2 0 0 0"),
+         "bad.ies:6: error: horizontal angles 95 .. 95: type C needs 0 (one angle), 0 .. 90, "
+         "0 .. 180, 90 .. 270 or 0 .. 360 degrees"},
+        {"ies_nan", "bad.ies", replace_line(lam, 8, "1000 nan"),
+         "bad.ies:8: error: candela value at C = 0, gamma = 5 degrees (2 of 1 x 37) must be a "
+         "finite number, got 'nan'"},
+        {"ies_negative", "bad.ies", replace_line(lam, 8, "1000 -3"),
+         "bad.ies:8: error: candela value at C = 0, gamma = 5 degrees (2 of 1 x 37) is "
+         "negative: -3"},
+        {"ies_not_a_number", "bad.ies", replace_line(lam, 8, "1000 9x"),
+         "bad.ies:8: error: expected candela value at C = 0, gamma = 5 degrees (2 of 1 x 37), "
+         "got '9x'"},
+        {"ies_missing_tilt_file", "bad.ies", replace_line(lam, 3, "TILT=nowhere.tlt"),
+         "bad.ies:3: error: cannot read TILT file 'DIR/nowhere.tlt': no such file"},
+        {"ies_no_tilt", "bad.ies", "IESNA:LM-63-2002\n[TEST] x\n",
+         "bad.ies:2: error: no TILT= line: not an IES LM-63 file"},
+        {"ies_type_b", "bad.ies", replace_line(lam, 4, "1 -1 1 37 1 2 2 0 0 0"),
+         "bad.ies:4: error: photometric type 2 (type B) is not supported: only type C (1), the "
+         "type of interior and road luminaires"},
+        {"ies_lumens", "bad.ies", replace_line(lam, 4, "1 0 1 37 1 1 2 0 0 0"),
+         "bad.ies:4: error: lumens per lamp must be > 0, or -1 for absolute photometry, got 0"},
+        {"ies_horizontal_range", "bad.ies",
+         replace_line(replace_line(lam, 4, "1 -1 1 37 2 1 2 0 0 0"), 7, "0 45"),
+         "bad.ies:7: error: horizontal angles 0 .. 45: type C needs 0 (one angle), 0 .. 90, "
+         "0 .. 180, 90 .. 270 or 0 .. 360 degrees"},
+        {"ies_multiplier", "bad.ies", replace_line(lam, 4, "1 -1 0 37 1 1 2 0 0 0"),
+         "bad.ies:4: error: the candela multiplier must be > 0, got 0"},
+        {"ies_ballast", "bad.ies", replace_line(lam, 5, "0 1 0"),
+         "bad.ies:5: error: the ballast factor must be > 0, got 0"},
+        {"ies_1995_ballast_lamp_factor", "bad.ies",
+         replace_line(replace_line(lam, 1, "IESNA:LM-63-1995"), 5, "1 0 0"),
+         "bad.ies:5: error: the ballast-lamp photometric factor must be > 0, got 0"},
+        {"ies_vertical_range", "bad.ies",
+         replace_line(replace_line(lam, 4, "1 -1 1 2 1 1 2 0 0 0"), 6, "0 45"),
+         "bad.ies:6: error: type C vertical angles must start at 0 or 90 and end at 90 or 180 "
+         "degrees, got 0 .. 45"},
+        {"ies_keyword", "bad.ies", replace_line(lam, 2, "[TEST unit test"),
+         "bad.ies:2: error: keyword line has no closing ']'"},
+        {"ies_tilt_file_extra_values", "bad.ies", replace_line(lam, 3, "TILT=t.tlt"),
+         "DIR/t.tlt:5: error: 1 values after the tilt table: do the counts match the data?",
+         "t.tlt", "1\n1\n0\n1\n7\n"},
+        {"ies_tilt_negative_factor", "bad.ies",
+         replace_line(lam, 3, "TILT=INCLUDE\n1\n2\n0 90\n1 -0.5"),
+         "bad.ies:7: error: tilt factor 2 is negative: -0.5"},
+        {"ldt_lorl", "bad.ldt", replace_line(ldt, 23, "0"),
+         "bad.ldt:23: error: the light output ratio must be > 0 %, got 0"},
+        {"ldt_lamp_flux", "bad.ldt", replace_line(ldt, 29, "0"),
+         "bad.ldt:29: error: the lamp flux of set 1 must be > 0 lm, got 0"},
+        {"ldt_first_c_angle", "bad.ldt", replace_line(ldt, 43, "5"),
+         "bad.ldt:43: error: the first C angle must be 0, got 5"},
+        {"ldt_isym_plane", "bad.ldt", replace_line(ldt_text(lambert, 2), 55, "181"),
+         "bad.ldt:55: error: Isym 2 gives the planes up to C180, but C angle 13 is 181"},
+        {"ldt_decimal_comma_is_read", "bad.ldt", replace_line(ldt, 105, "-1,5"),
+         "bad.ldt:105: error: intensity at C = 0, gamma = 5 degrees (2 of 1 x 37) is negative: "
+         "-1.5"},
+        {"ldt_truncated", "bad.ldt", lines_upto(ldt, 110),
+         "bad.ldt:110: error: the file ends early: expected intensity at C = 0, gamma = 35 "
+         "degrees (8 of 1 x 37) on line 111"},
+        {"ldt_nan", "bad.ldt", replace_line(ldt, 105, "NaN"),
+         "bad.ldt:105: error: intensity at C = 0, gamma = 5 degrees (2 of 1 x 37) must be a "
+         "finite number, got 'NaN'"},
+        {"ldt_negative", "bad.ldt", replace_line(ldt, 105, "-1.5"),
+         "bad.ldt:105: error: intensity at C = 0, gamma = 5 degrees (2 of 1 x 37) is negative: "
+         "-1.5"},
+        {"ldt_extra_lines", "bad.ldt", ldt + "0\n0\n",
+         "bad.ldt:141: error: 2 lines after the intensity table of 1 C planes x 37 angles "
+         "(Isym 1): do the counts match the data?"},
+        {"ldt_isym", "bad.ldt", replace_line(ldt, 3, "7"),
+         "bad.ldt:3: error: the symmetry indicator Isym must be an integer in [0, 4], got 7"},
+        {"ldt_mc_not_divisible", "bad.ldt", replace_line(ldt_text(lambert, 4), 4, "22"),
+         "bad.ldt:4: error: Isym 4 needs Mc divisible by 4, got 22"},
+    };
+}
+
+class BadPhotometry : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(BadPhotometry, ReportsFileLineAndMessage) {
+    const BadFile& b = GetParam();
+    TempDir d;
+    const fs::path file = d.write(b.file, b.text);
+    if (!b.extra_name.empty()) d.write(b.extra_name, b.extra_text);
+    std::string expected = b.expected;
+    const std::string placeholder = b.file;
+    if (const std::size_t at = expected.find(placeholder); at != std::string::npos) {
+        expected.replace(at, placeholder.size(), file.string());
+    }
+    if (const std::size_t at = expected.find("DIR"); at != std::string::npos) {
+        expected.replace(at, 3, d.path().string());
+    }
+    std::string got;
+    try {
+        (void)load_photometry(file);
+    } catch (const InputError& e) {
+        got = e.what();
+    }
+    if (const std::size_t dots = expected.find("... "); dots != std::string::npos) {
+        EXPECT_EQ(got.substr(0, dots), expected.substr(0, dots));  // prefix only
+    } else {
+        EXPECT_EQ(got, expected);
+    }
+}
+
+std::string bad_file_name(const ::testing::TestParamInfo<BadFile>& param_info) {
+    return param_info.param.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, BadPhotometry, ::testing::ValuesIn(bad_files()), bad_file_name);
+
+TEST(Photometry, UnknownExtensionAndMissingFile) {
+    TempDir d;
+    const fs::path x = d.write("a.txt", "x");
+    try {
+        (void)load_photometry(x);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  x.string() +
+                      ": error: photometry files must be IES (.ies) or EULUMDAT (.ldt), "
+                      "got '.txt'");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The case file's `photometry`
+
+std::string case_text(const std::string& luminaire) {
+    return "[[material]]\nname = \"m\"\nreflectance = 0.5\n"
+           "[[surface]]\nname = \"room\"\nbox = { min = [0, 0, 0], max = [4, 4, 3] }\n"
+           "material = \"m\"\n"
+           "[[luminaire]]\nname = \"L\"\nposition = [2, 2, 2.5]\n" +
+           luminaire;
+}
+
+std::string case_error(const TempDir& d, const std::string& text) {
+    try {
+        (void)load_case(d.write("c.toml", text));
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(CasePhotometry, FluxComesFromTheFileTimesMultiplierAndMaintenance) {
+    TempDir d;
+    d.write("lam.ies", ies_text(lambert, {0}, "TILT=NONE", "3141.5927"));
+    const Case c = load_case(d.write(
+        "c.toml", case_text("photometry = \"lam.ies\"\nmultiplier = 2\nmaintenance_factor = 0.8\n"
+                            "array = { count = [2, 1], step_u = [1, 0, 0] }\n")));
+    ASSERT_EQ(c.luminaires.size(), 1u);
+    ASSERT_TRUE(c.luminaires[0].photometry);
+    const auto inst = c.luminaire_instances();
+    ASSERT_EQ(inst.size(), 2u);
+    EXPECT_EQ(inst[0].photometry, inst[1].photometry);  // read once
+    EXPECT_DOUBLE_EQ(inst[0].intensity_scale, 1.6);
+    EXPECT_DOUBLE_EQ(inst[0].flux_lm, 1.6 * c.luminaires[0].photometry->flux_lm);
+    EXPECT_TRUE(c.warnings.empty());
+}
+
+TEST(CasePhotometry, TiltFactorFollowsTheAim) {
+    TempDir d;
+    d.write("t.ies", ies_text(lambert, {0}, "TILT=INCLUDE\n1\n2\n0 90\n1 0.5"));
+    const Case c =
+        load_case(d.write("c.toml", case_text("photometry = \"t.ies\"\naim = [1, 0, -1]\n")));
+    const auto inst = c.luminaire_instances();
+    EXPECT_NEAR(inst[0].intensity_scale, 0.75, 1e-12);  // tilted 45 degrees
+    EXPECT_NEAR(glm::length(inst[0].frame.nadir - glm::normalize(glm::dvec3(1, 0, -1))), 0, 1e-12);
+}
+
+TEST(CasePhotometry, WarnsWhenTheTableDisagreesWithTheStatedFlux) {
+    TempDir d;
+    d.write("lor.ldt", ldt_text(lambert, 1, 80.0));  // the table emits 100 % of the lamps
+    const Case c = load_case(d.write("c.toml", case_text("photometry = \"lor.ldt\"\n")));
+    ASSERT_EQ(c.warnings.size(), 1u);
+    EXPECT_EQ(c.warnings[0], (d.path() / "lor.ldt").string() +
+                                 ": the intensity table integrates to 3139.6 lm, but the file "
+                                 "states 1600.0 lm (+96.2 %); the table's flux is used");
+    d.write("more.ies", ies_text(lambert, {0}, "TILT=NONE", "2000"));
+    const Case e = load_case(d.write("c.toml", case_text("photometry = \"more.ies\"\n")));
+    ASSERT_EQ(e.warnings.size(), 1u);
+    EXPECT_NE(e.warnings[0].find("more than the 2000.0 lm of its lamps"), std::string::npos);
+}
+
+TEST(CasePhotometry, Errors) {
+    TempDir d;
+    const std::string file = (d.path() / "c.toml").string();
+    EXPECT_EQ(case_error(d, case_text("photometry = \"none.ies\"\n")),
+              file + ":11:14: error: cannot read photometry file '" +
+                  (d.path() / "none.ies").string() + "': no such file");
+    d.write("lam.ies", ies_text(lambert, {0}));
+    EXPECT_EQ(case_error(d, case_text("photometry = \"lam.ies\"\nflux_lm = 10\n")),
+              file +
+                  ":12:1: error: luminaire 'L' gives both flux_lm and photometry: give one "
+                  "(the file states the flux)");
+    d.write("bad.ies", replace_line(ies_text(lambert, {0}), 8, "1000 -3"));
+    EXPECT_EQ(case_error(d, case_text("photometry = \"bad.ies\"\n")),
+              (d.path() / "bad.ies").string() +
+                  ":8: error: candela value at C = 0, gamma = 5 degrees (2 of 1 x 37) is "
+                  "negative: -3");
+}
+
+}  // namespace
+}  // namespace exitance::scene
