@@ -184,9 +184,50 @@ struct Token {
     int line = 0;
 };
 
-/// The numbers after the TILT= line (or of a tilt file), read one at a time with their lines.
-class TokenReader {
+/// What both readers check on top of their own number(): integers in a range, and angle lists
+/// that increase strictly within bounds. Derived provides number(what), line() and fail().
+template <class Derived>
+class CheckedReader {
 public:
+    int integer(const std::string& what, int lo, int hi) {
+        const double x = self().number(what);
+        if (x != std::floor(x) || x < lo || x > hi) {
+            self().fail(self().line(), fmt::format("{} must be an integer in [{}, {}], got {}", what,
+                                                   lo, hi, format_number(x)));
+        }
+        return static_cast<int>(x);
+    }
+
+    /// Angles that must increase strictly and lie in [lo, hi].
+    std::vector<double> angles(int n, const std::string& what, double lo, double hi) {
+        std::vector<double> out;
+        for (int k = 0; k < n; ++k) {
+            const double a = self().number(fmt::format("{} {} of {}", what, k + 1, n));
+            if (a < lo - kAngleEps || a > hi + kAngleEps) {
+                self().fail(self().line(),
+                            fmt::format("{} {} is {} degrees: must be in [{}, {}]", what, k + 1,
+                                        format_number(a), format_number(lo), format_number(hi)));
+            }
+            if (!out.empty() && a <= out.back()) {
+                self().fail(self().line(),
+                            fmt::format("{}s must increase: {} follows {} ({})", what,
+                                        format_number(a), format_number(out.back()),
+                                        Derived::kCountHint));
+            }
+            out.push_back(a);
+        }
+        return out;
+    }
+
+private:
+    Derived& self() { return static_cast<Derived&>(*this); }
+};
+
+/// The numbers after the TILT= line (or of a tilt file), read one at a time with their lines.
+class TokenReader : public CheckedReader<TokenReader> {
+public:
+    static constexpr const char* kCountHint = "do the angle counts match the data?";
+
     TokenReader(std::string file, const std::vector<std::string_view>& lines, int first_line)
         : file_(std::move(file)) {
         last_line_ = static_cast<int>(lines.size());
@@ -225,34 +266,6 @@ public:
         }
         line_ = t.line;
         return *x;
-    }
-
-    int integer(const std::string& what, int lo, int hi) {
-        const double x = number(what);
-        if (x != std::floor(x) || x < lo || x > hi) {
-            fail(line_, fmt::format("{} must be an integer in [{}, {}], got {}", what, lo, hi,
-                                    format_number(x)));
-        }
-        return static_cast<int>(x);
-    }
-
-    /// Angles that must increase strictly and lie in [lo, hi].
-    std::vector<double> angles(int n, const std::string& what, double lo, double hi) {
-        std::vector<double> out;
-        for (int k = 0; k < n; ++k) {
-            const double a = number(fmt::format("{} {} of {}", what, k + 1, n));
-            if (a < lo - kAngleEps || a > hi + kAngleEps) {
-                fail(line_, fmt::format("{} {} is {} degrees: must be in [{}, {}]", what, k + 1,
-                                        format_number(a), format_number(lo), format_number(hi)));
-            }
-            if (!out.empty() && a <= out.back()) {
-                fail(line_, fmt::format("{}s must increase: {} follows {} (do the angle counts "
-                                        "match the data?)",
-                                        what, format_number(a), format_number(out.back())));
-            }
-            out.push_back(a);
-        }
-        return out;
     }
 
     [[nodiscard]] int line() const { return line_; }
@@ -463,8 +476,10 @@ Photometry parse_ies(std::string_view text, const std::string& file, const fs::p
 
 namespace {
 
-class LineReader {
+class LineReader : public CheckedReader<LineReader> {
 public:
+    static constexpr const char* kCountHint = "do the counts match the data?";
+
     LineReader(std::string file, std::vector<std::string_view> lines)
         : file_(std::move(file)), lines_(std::move(lines)) {
         while (!lines_.empty() && trim(lines_.back()).empty()) lines_.pop_back();
@@ -492,33 +507,6 @@ public:
             fail(line(), fmt::format("{} must be a finite number, got '{}'", what, s));
         }
         return *x;
-    }
-
-    int integer(const std::string& what, int lo, int hi) {
-        const double x = number(what);
-        if (x != std::floor(x) || x < lo || x > hi) {
-            fail(line(), fmt::format("{} must be an integer in [{}, {}], got {}", what, lo, hi,
-                                     format_number(x)));
-        }
-        return static_cast<int>(x);
-    }
-
-    std::vector<double> angles(int n, const std::string& what, double lo, double hi) {
-        std::vector<double> out;
-        for (int k = 0; k < n; ++k) {
-            const double a = number(fmt::format("{} {} of {}", what, k + 1, n));
-            if (a < lo - kAngleEps || a > hi + kAngleEps) {
-                fail(line(), fmt::format("{} {} is {} degrees: must be in [{}, {}]", what, k + 1,
-                                         format_number(a), format_number(lo), format_number(hi)));
-            }
-            if (!out.empty() && a <= out.back()) {
-                fail(line(), fmt::format("{}s must increase: {} follows {} (do the counts match "
-                                         "the data?)",
-                                         what, format_number(a), format_number(out.back())));
-            }
-            out.push_back(a);
-        }
-        return out;
     }
 
     /// 1-based line of the value read last.

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/temp_dir.h"
+
 #include "exitance/scene/case.h"
 
 namespace exitance::scene {
@@ -18,34 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A fresh folder per test; case files are written into it.
-class TempDir {
-public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = fs::temp_directory_path() / ("exitance_scene_test_" + std::to_string(::getpid()) +
-                                             "_" + std::to_string(counter++));
-        fs::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    [[nodiscard]] const fs::path& path() const { return path_; }
-
-    /// Writes `text` to `name` in the folder and returns its path.
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path p = path_ / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
-
-private:
-    fs::path path_;
-};
+using exitance::testing::TempDir;
 
 /// `expected` with every "bad.toml" replaced by the file's full path, so expectations read as
 /// users see them relative to the case folder.
