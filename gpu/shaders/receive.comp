@@ -66,9 +66,9 @@ const vec2 kGauss = vec2(0.21132486540518713, 0.78867513459481287);
 
 // Index i of the table interval [x_i, x_(i+1)] holding x, among count increasing values.
 uint interval(uint first, uint count, float x) {
-    uint lo = 0u, hi = count - 1u;
+    uint lo = 0u, hi = max(count, 2u) - 1u;
     while (hi - lo > 1u) {
-        uint mid = (lo + hi) / 2u;
+        uint mid = lo + (hi - lo) / 2u;
         if (table[first + mid] <= x) lo = mid; else hi = mid;
     }
     return lo;
