@@ -27,6 +27,16 @@ scene::Case one_material() {
     return c;
 }
 
+/// A box room from the origin to `max`, in material 0.
+scene::Surface box(const std::string& name, const dvec3& max) {
+    scene::Surface s;
+    s.name = name;
+    s.kind = scene::ShapeKind::box;
+    s.box_max = max;
+    s.material = 0;
+    return s;
+}
+
 MeshSettings settings(double texel, double patch) {
     MeshSettings s;
     s.texel_size_m = texel;
@@ -44,13 +54,7 @@ double texel_area(const SceneMesh& m, int region) {
 
 TEST(SceneMesh, BoxFacesPointInwardAndTexelAreasSumExactly) {
     scene::Case c = one_material();
-    scene::Surface s;
-    s.name = "room";
-    s.kind = scene::ShapeKind::box;
-    s.box_min = {0, 0, 0};
-    s.box_max = {6, 4, 3};
-    s.material = 0;
-    c.surfaces.push_back(s);
+    c.surfaces.push_back(box("room", {6, 4, 3}));
     // 0.07 m does not divide the sides: charts adapt their cell size to tile each face.
     const SceneMesh m = build_scene_mesh(c, settings(0.07, 0.5));
     ASSERT_EQ(m.regions.size(), 6u);
@@ -161,13 +165,7 @@ TEST(SceneMesh, ObjGroupsBecomePlanarRegionsWithTheirOwnNames) {
 TEST(SceneMesh, TexelGuardRefusesBeforeAllocating) {
     scene::Case c = one_material();
     c.solver.loc = {"big.toml", 3, 1};
-    scene::Surface s;
-    s.name = "hall";
-    s.kind = scene::ShapeKind::box;
-    s.box_min = {0, 0, 0};
-    s.box_max = {40, 40, 10};
-    s.material = 0;
-    c.surfaces.push_back(s);
+    c.surfaces.push_back(box("hall", {40, 40, 10}));
     MeshSettings ms = settings(0.01, 0.5);
     ms.max_texels = 1000000;
     try {
@@ -186,13 +184,7 @@ TEST(Grid, En12464SpacingAndCellCentres) {
     EXPECT_NEAR(en12464_spacing(10.0), 1.0, 1e-12);
     EXPECT_NEAR(en12464_spacing(1.0), 0.2, 1e-12);
     scene::Case c = one_material();
-    scene::Surface s;
-    s.name = "room";
-    s.kind = scene::ShapeKind::box;
-    s.box_min = {0, 0, 0};
-    s.box_max = {4, 4, 3};
-    s.material = 0;
-    c.surfaces.push_back(s);
+    c.surfaces.push_back(box("room", {4, 4, 3}));
     scene::Grid g;
     g.name = "wp";
     g.over = "room/floor";
@@ -243,12 +235,7 @@ TEST(Grid, En12464RuleChoosesDAndRoundsCounts) {
 
 TEST(Grid, En12464GridPointsAtCellCentres) {
     scene::Case c = one_material();
-    scene::Surface s;
-    s.name = "room";
-    s.kind = scene::ShapeKind::box;
-    s.box_max = {6, 5, 3};
-    s.material = 0;
-    c.surfaces.push_back(s);
+    c.surfaces.push_back(box("room", {6, 5, 3}));
     scene::Grid g;
     g.name = "wp";
     g.over = "room/floor";
