@@ -17,7 +17,7 @@ struct Chart {
     vec4 du;
     vec4 dv;
     vec4 normal_rho;  // xyz normal, w reflectance
-    uvec4 info;       // x region, yz the chart's corner in the atlas
+    uvec4 info;       // x the region id drawn in the item buffer, yz the chart's atlas corner
 };
 struct Virtual {
     vec4 position;

@@ -146,7 +146,13 @@ public:
             }
             g.origin[3] = g.du[3] = g.dv[3] = 0.0f;
             g.normal_rho[3] = 0.0f;  // set from the band below (interreflection may be off)
-            g.info[0] = static_cast<std::uint32_t>(ch.region);
+            // The id this region's texels find in the item buffer: only one side of a
+            // two-sided surface is drawn (mesh/ puts the front right before the back).
+            const int drawn = r.back ? ch.region - 1 : ch.region;
+            if (r.back && m.regions[static_cast<std::size_t>(drawn)].name != r.name) {
+                throw GlError("internal: a back region does not follow its front region");
+            }
+            g.info[0] = static_cast<std::uint32_t>(drawn);
             g.info[1] = g.info[2] = g.info[3] = 0;
         }
         pack_charts(m, charts);

@@ -201,5 +201,66 @@ TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
     EXPECT_LT(gl.s.energy.balance_error(), 1e-4);
 }
 
+TEST(GlAgainstCpu, UndersideOfATwoSidedPlateGetsItsReflectedLight) {
+    try {
+        gpu::probe_gl();
+    } catch (const gpu::GlError& e) {
+        GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
+    }
+    // A two-sided plate in a grey box, the lamp above it: the underside sees only reflected
+    // light. Only the front side is drawn into the item buffer, so the back side must look for
+    // the front's id there (it once read 0 on gl).
+    scene::Case c;
+    c.name = "plate";
+    c.path = "plate.toml";
+    scene::Material grey;
+    grey.name = "grey";
+    grey.reflectance = 0.5;
+    c.materials.push_back(grey);
+    scene::Surface room;
+    room.name = "room";
+    room.kind = scene::ShapeKind::box;
+    room.box_max = {3, 3, 3};
+    room.material = 0;
+    c.surfaces.push_back(room);
+    scene::Surface plate;
+    plate.name = "plate";
+    plate.kind = scene::ShapeKind::rectangle;
+    plate.origin = {1, 1, 1.5};
+    plate.u = {1, 0, 0};
+    plate.v = {0, 1, 0};
+    plate.two_sided = true;
+    plate.material = 0;
+    c.surfaces.push_back(plate);
+    scene::Luminaire lamp;
+    lamp.name = "lamp";
+    lamp.position = {1.5, 1.5, 2.5};
+    lamp.flux_lm = 1000;
+    c.luminaires.push_back(lamp);
+    mesh::MeshSettings ms;
+    ms.texel_size_m = 0.1;
+    ms.patch_size_m = 1.0;
+    const mesh::SceneMesh m = mesh::build_scene_mesh(c, ms);
+    const solver::EffectPlan plan = solver::plan_effects(c, m);
+    solver::SolveOptions so;
+    so.converge = 5e-2;  // the first bounces are what reaches the underside
+    so.backend.shooter_samples = 4;
+    auto underside = [&](solver::ShootingBackend& b) {
+        const solver::Solution s = solver::solve(c, m, {}, plan, b, so);
+        double lm = 0;
+        for (std::size_t p = 0; p < m.patches.size(); ++p) {
+            const mesh::Region& r = m.regions[static_cast<std::size_t>(m.patches[p].region)];
+            if (r.name == "plate" && r.back) lm += s.patches[p].incident_lm;
+        }
+        return lm;
+    };
+    auto cpu_backend = solver::make_cpu_backend();
+    auto gl_backend = gpu::make_gl_backend();
+    const double cpu = underside(*cpu_backend), gl = underside(*gl_backend);
+    ASSERT_GT(cpu, 1.0);
+    // Both sample visibility (4 rays / one item buffer per shot): 5 % between them.
+    EXPECT_NEAR(gl, cpu, 0.05 * cpu);
+}
+
 }  // namespace
 }  // namespace exitance::app
