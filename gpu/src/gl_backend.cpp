@@ -167,7 +167,7 @@ public:
             const double v = glm::dot(rel, ch.dv) / glm::dot(ch.dv, ch.dv);
             texels[t] = {float(u), float(v), static_cast<std::uint32_t>(r.chart),
                          static_cast<std::uint32_t>(m.texels.patch[t]), float(m.texels.area_m2[t]),
-                         m.texels.cell_fraction[t] >= 1.0 - 1e-9 ? 1.0f : 0.0f,
+                         mesh::whole_cell(m, t) ? 1.0f : 0.0f,
                          static_cast<std::uint32_t>(m.texels.i[t]),
                          static_cast<std::uint32_t>(m.texels.j[t])};
             charts[static_cast<std::size_t>(r.chart)].normal_rho[3] = float(band.rho[t]);
@@ -529,8 +529,8 @@ private:
         glGetNamedBufferSubData(result_buf_, 0, sizeof(GpuResult), &last_);
     }
 
-    /// Zeroes this shot's flux for texels the shot did not reach is not needed: the receive
-    /// pass writes every texel's flux each shot.
+    /// Reduces the shot (every texel's flux was written by the receiving pass) and adds its
+    /// stage times.
     solver::ShotTally finish_shot(double shot_lm) {
         reduce();
         GLuint64 t[3] = {0, 0, 0};

@@ -107,12 +107,8 @@ public:
             patch_unshot_[p] = s.value();
         }
         texel_normal_.resize(nt);
-        cell_size_.resize(nt);
         for (std::size_t t = 0; t < nt; ++t) {
-            const mesh::Region& r = mesh.regions[static_cast<std::size_t>(mesh.texels.region[t])];
-            texel_normal_[t] = r.normal;
-            const mesh::Chart& ch = mesh.charts[static_cast<std::size_t>(r.chart)];
-            cell_size_[t] = glm::length(ch.du + ch.dv);
+            texel_normal_[t] = mesh.regions[static_cast<std::size_t>(mesh.texels.region[t])].normal;
         }
         samples_ = triangle_samples(options.shooter_samples);
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
@@ -131,22 +127,18 @@ public:
         // there the cell is split until each part subtends about a degree.
         parallel_patches([&](std::size_t p) {
             for_texels(p, [&](std::size_t t) {
-                const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
-                const mesh::Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
-                const dvec3 corner = ch.origin + double(m.texels.i[t]) * ch.du +
-                                     double(m.texels.j[t]) * ch.dv;
-                const bool front = glm::dot(src.position - corner, r.normal) > 0.0;
+                const mesh::Cell c = mesh::texel_cell(m, t);
+                const bool front = glm::dot(src.position - c.corner, texel_normal_[t]) > 0.0;
                 const double omega =
-                    front ? solid_angle_parallelogram(src.position, corner, ch.du, ch.dv) : 0.0;
-                const double cell_area = glm::length(glm::cross(ch.du, ch.dv));
+                    front ? solid_angle_parallelogram(src.position, c.corner, c.du, c.dv) : 0.0;
+                const double cell_area = glm::length(glm::cross(c.du, c.dv));
                 if (!photometric) {
                     F_[t] = intensity * omega / cell_area;
                 } else if (omega <= 0.0) {
                     F_[t] = 0.0;
                 } else {
-                    const bool whole = m.texels.cell_fraction[t] >= 1.0 - 1e-9;
-                    F_[t] = photometric_cell_flux(src, corner, ch.du, ch.dv, omega, whole,
-                                                  m.texels.position[t]) /
+                    F_[t] = photometric_cell_flux(src, c.corner, c.du, c.dv, omega,
+                                                  mesh::whole_cell(m, t), m.texels.position[t]) /
                             cell_area;
                 }
             });
@@ -299,21 +291,19 @@ private:
         const mesh::SceneMesh& m = *m_;
         const dvec3& r = m.texels.position[t];
         const dvec3& n = texel_normal_[t];
-        if (m.texels.cell_fraction[t] < 1.0 - 1e-9) {
+        if (!mesh::whole_cell(m, t)) {
             return form_factor(r, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, nf);
         }
-        const mesh::Region& reg = m.regions[static_cast<std::size_t>(m.texels.region[t])];
-        const mesh::Chart& ch = m.charts[static_cast<std::size_t>(reg.chart)];
-        const dvec3 corner = ch.origin + double(m.texels.i[t]) * ch.du + double(m.texels.j[t]) * ch.dv;
+        const mesh::Cell c = mesh::texel_cell(m, t);
         const dvec3 d = r - s.centroid;
-        const double reach = std::sqrt(s.shape_area_m2) + cell_size_[t];
+        const double reach = std::sqrt(s.shape_area_m2) + glm::length(c.du + c.dv);
         if (glm::dot(d, d) < reach * reach) {
-            return adaptive_form_factor(corner, ch.du, ch.dv, n, s, kNearDepth);
+            return adaptive_form_factor(c.corner, c.du, c.dv, n, s, kNearDepth);
         }
         double sum = 0.0;
         for (double ga : kGauss2) {
             for (double gb : kGauss2) {
-                const dvec3 q = corner + ga * ch.du + gb * ch.dv;
+                const dvec3 q = c.corner + ga * c.du + gb * c.dv;
                 sum += form_factor(q, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, nf);
             }
         }
@@ -351,18 +341,16 @@ private:
     [[nodiscard]] double texel_visibility(std::size_t t, const dvec3* targets, int count,
                                           bool target_is_surface) const {
         const mesh::SceneMesh& m = *m_;
-        if (target_is_surface || !opt_.shadows || m.texels.cell_fraction[t] < 1.0 - 1e-9) {
+        if (target_is_surface || !opt_.shadows || !mesh::whole_cell(m, t)) {
             return visibility(m.texels.position[t], texel_normal_[t], targets, count,
                               target_is_surface);
         }
-        const mesh::Region& reg = m.regions[static_cast<std::size_t>(m.texels.region[t])];
-        const mesh::Chart& ch = m.charts[static_cast<std::size_t>(reg.chart)];
-        const dvec3 corner = ch.origin + double(m.texels.i[t]) * ch.du + double(m.texels.j[t]) * ch.dv;
+        const mesh::Cell c = mesh::texel_cell(m, t);
         double sum = 0.0;
         for (int a = 0; a < kPointVisibility; ++a) {
             for (int b = 0; b < kPointVisibility; ++b) {
-                const dvec3 q = corner + ((a + 0.5) / kPointVisibility) * ch.du +
-                                ((b + 0.5) / kPointVisibility) * ch.dv;
+                const dvec3 q = c.corner + ((a + 0.5) / kPointVisibility) * c.du +
+                                ((b + 0.5) / kPointVisibility) * c.dv;
                 sum += visibility(q, texel_normal_[t], targets, count, false);
             }
         }
@@ -470,7 +458,6 @@ private:
     std::vector<double> H_, unshot_B_, F_, vH_, vF_;
     std::vector<double> patch_unshot_, arrived_, absorbed_, reflected_;
     std::vector<dvec3> texel_normal_, samples_;
-    std::vector<double> cell_size_;  ///< cell diagonal per texel
     double diameter_ = 1.0, offset_ = 1e-7;
     StageTimes times_;
 };

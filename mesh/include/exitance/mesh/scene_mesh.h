@@ -86,6 +86,23 @@ struct SceneMesh {
     std::vector<std::string> warnings;       ///< e.g. degenerate faces dropped
 };
 
+/// Texel t's chart cell: the parallelogram corner + [0, 1] du + [0, 1] dv.
+struct Cell {
+    glm::dvec3 corner, du, dv;
+};
+
+[[nodiscard]] inline Cell texel_cell(const SceneMesh& m, std::size_t t) {
+    const Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+    const Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
+    return {ch.origin + double(m.texels.i[t]) * ch.du + double(m.texels.j[t]) * ch.dv, ch.du, ch.dv};
+}
+
+/// Whether texel t is a whole cell, not one clipped by its region's boundary (only whole cells
+/// may be integrated over the full parallelogram).
+[[nodiscard]] inline bool whole_cell(const SceneMesh& m, std::size_t t) {
+    return m.texels.cell_fraction[t] >= 1.0 - 1e-9;
+}
+
 /// Builds regions, CGAL-refined patches and texel charts for every surface of the case.
 /// Throws scene::InputError (pointing at the surface) for geometry it cannot mesh.
 SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings);
