@@ -9,6 +9,7 @@
 
 #include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
+#include "../support/scene_builders.h"
 
 namespace exitance::app {
 namespace {
@@ -210,36 +211,11 @@ TEST(GlAgainstCpu, UndersideOfATwoSidedPlateGetsItsReflectedLight) {
     // A two-sided plate in a grey box, the lamp above it: the underside sees only reflected
     // light. Only the front side is drawn into the item buffer, so the back side must look for
     // the front's id there (it once read 0 on gl).
-    scene::Case c;
-    c.name = "plate";
-    c.path = "plate.toml";
-    scene::Material grey;
-    grey.name = "grey";
-    grey.reflectance = 0.5;
-    c.materials.push_back(grey);
-    scene::Surface room;
-    room.name = "room";
-    room.kind = scene::ShapeKind::box;
-    room.box_max = {3, 3, 3};
-    room.material = 0;
-    c.surfaces.push_back(room);
-    scene::Surface plate;
-    plate.name = "plate";
-    plate.kind = scene::ShapeKind::rectangle;
-    plate.origin = {1, 1, 1.5};
-    plate.u = {1, 0, 0};
-    plate.v = {0, 1, 0};
-    plate.two_sided = true;
-    plate.material = 0;
-    c.surfaces.push_back(plate);
-    scene::Luminaire lamp;
-    lamp.name = "lamp";
-    lamp.position = {1.5, 1.5, 2.5};
-    lamp.flux_lm = 1000;
-    c.luminaires.push_back(lamp);
-    mesh::MeshSettings ms;
-    ms.texel_size_m = 0.1;
-    ms.patch_size_m = 1.0;
+    scene::Case c = testing::grey_case(0.5);
+    c.surfaces.push_back(testing::box("room", glm::dvec3(0), {3, 3, 3}));
+    c.surfaces.push_back(testing::rectangle("plate", {1, 1, 1.5}, {1, 0, 0}, {0, 1, 0}, true));
+    c.luminaires.push_back(testing::lamp({1.5, 1.5, 2.5}, 1000));
+    const mesh::MeshSettings ms = testing::settings(0.1, 1.0);
     const mesh::SceneMesh m = mesh::build_scene_mesh(c, ms);
     const solver::EffectPlan plan = solver::plan_effects(c, m);
     solver::SolveOptions so;

@@ -10,39 +10,21 @@
 
 #include "exitance/mesh/grid.h"
 #include "exitance/mesh/scene_mesh.h"
+#include "../support/scene_builders.h"
 
 namespace exitance::mesh {
 namespace {
 
 using glm::dvec3;
 
-scene::Case one_material() {
-    scene::Case c;
-    c.name = "t";
-    c.path = "t.toml";
-    scene::Material m;
-    m.name = "paint";
-    m.reflectance = 0.5;
-    c.materials.push_back(m);
-    return c;
-}
+using testing::settings;
 
-/// A box room from the origin to `max`, in material 0.
+/// A box room from the origin to `max`.
 scene::Surface box(const std::string& name, const dvec3& max) {
-    scene::Surface s;
-    s.name = name;
-    s.kind = scene::ShapeKind::box;
-    s.box_max = max;
-    s.material = 0;
-    return s;
+    return testing::box(name, dvec3(0), max);
 }
 
-MeshSettings settings(double texel, double patch) {
-    MeshSettings s;
-    s.texel_size_m = texel;
-    s.patch_size_m = patch;
-    return s;
-}
+scene::Case one_material() { return testing::grey_case(0.5); }
 
 double texel_area(const SceneMesh& m, int region) {
     double a = 0;
@@ -104,15 +86,7 @@ TEST(SceneMesh, PolygonWithHoleLosesTheHoleArea) {
 
 TEST(SceneMesh, TwoSidedSurfaceGetsTwoOppositeRegions) {
     scene::Case c = one_material();
-    scene::Surface s;
-    s.name = "desk";
-    s.kind = scene::ShapeKind::rectangle;
-    s.origin = {1, 1, 0.75};
-    s.u = {1.6, 0, 0};
-    s.v = {0, 0.8, 0};
-    s.two_sided = true;
-    s.material = 0;
-    c.surfaces.push_back(s);
+    c.surfaces.push_back(testing::rectangle("desk", {1, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
     const SceneMesh m = build_scene_mesh(c, settings(0.1, 0.4));
     ASSERT_EQ(m.regions.size(), 2u);
     EXPECT_FALSE(m.regions[0].back);

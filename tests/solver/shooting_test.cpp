@@ -10,55 +10,22 @@
 #include "exitance/mesh/scene_mesh.h"
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/solve.h"
+#include "../support/scene_builders.h"
 
 namespace exitance {
 namespace {
 
 using glm::dvec3;
 
-scene::Case base_case(double rho) {
-    scene::Case c;
-    c.name = "test";
-    c.path = "test.toml";
-    scene::Material m;
-    m.name = "grey";
-    m.reflectance = rho;
-    m.reflectance_rgb = dvec3(rho);
-    c.materials.push_back(m);
-    return c;
-}
-
-scene::Surface box(const std::string& name, dvec3 lo, dvec3 hi) {
-    scene::Surface s;
-    s.name = name;
-    s.kind = scene::ShapeKind::box;
-    s.box_min = lo;
-    s.box_max = hi;
-    s.material = 0;
-    return s;
-}
-
-scene::Surface polygon(const std::string& name, std::vector<dvec3> pts) {
-    scene::Surface s;
-    s.name = name;
-    s.kind = scene::ShapeKind::polygon;
-    s.polygon = std::move(pts);
-    s.material = 0;
-    return s;
-}
-
-scene::Luminaire lamp(dvec3 p, double flux) {
-    scene::Luminaire l;
-    l.name = "lamp";
-    l.position = p;
-    l.flux_lm = flux;
-    return l;
-}
+using testing::box;
+using testing::lamp;
+using testing::polygon;
+using testing::settings;
 
 /// An L-shaped closed room: 4 x 4 m less the 2 x 2 m quadrant x > 2, y > 2; 2.5 m high.
 /// Every wall is a polygon facing inward (counter-clockwise seen from inside).
 scene::Case l_room(double rho) {
-    scene::Case c = base_case(rho);
+    scene::Case c = testing::grey_case(rho);
     const double h = 2.5;
     const std::vector<glm::dvec2> plan = {{0, 0}, {4, 0}, {4, 2}, {2, 2}, {2, 4}, {0, 4}};
     std::vector<dvec3> floor, ceiling;
@@ -85,15 +52,9 @@ solver::Solution run(const scene::Case& c, const mesh::SceneMesh& m, double conv
     return solver::solve(c, m, {}, solver::plan_effects(c, m), *backend, o);
 }
 
-mesh::MeshSettings settings(double texel, double patch) {
-    mesh::MeshSettings s;
-    s.texel_size_m = texel;
-    s.patch_size_m = patch;
-    return s;
-}
 
 TEST(Closure, FormFactorsFromAnyPointInAClosedCubeSumToOne) {
-    scene::Case c = base_case(0.5);
+    scene::Case c = testing::grey_case(0.5);
     c.surfaces.push_back(box("cube", dvec3(0), dvec3(1)));
     const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.3));
     ASSERT_GT(m.patches.size(), 60u);
@@ -113,7 +74,7 @@ TEST(Reciprocity, FaceToFaceFormFactorsAgreeBothWays) {
     // (the sum over j's patches, which tile it exactly). The texel midpoint rule is O(h^2) for
     // opposite faces; adjacent faces have a log-singular integrand along the shared edge, so
     // their error is larger (O(h^2 log h)): h = 0.05 m on a 1 x 2 x 1.5 m box.
-    scene::Case c = base_case(0.5);
+    scene::Case c = testing::grey_case(0.5);
     c.surfaces.push_back(box("box", dvec3(0), dvec3(1, 2, 1.5)));
     const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.05, 0.5));
     auto area_F = [&](int from, int to) {
@@ -164,17 +125,9 @@ TEST(EnergyBalance, ClosedNonConvexRoomConservesEnergy) {
 }
 
 TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
-    scene::Case c = base_case(0.5);
+    scene::Case c = testing::grey_case(0.5);
     c.surfaces.push_back(box("room", dvec3(0), dvec3(3, 2, 2)));
-    scene::Surface plate;
-    plate.name = "plate";
-    plate.kind = scene::ShapeKind::rectangle;
-    plate.origin = {1, 0.5, 1};
-    plate.u = {1, 0, 0};
-    plate.v = {0, 1, 0};
-    plate.two_sided = true;
-    plate.material = 0;
-    c.surfaces.push_back(plate);
+    c.surfaces.push_back(testing::rectangle("plate", {1, 0.5, 1}, {1, 0, 0}, {0, 1, 0}, true));
     c.luminaires.push_back(lamp({1.5, 1.0, 1.8}, 1000));
     const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
     solver::Solution one, two;
