@@ -104,9 +104,14 @@ TEST_P(Conformance, V2FurnaceMeanMatchesPhiOverAOneMinusRho) {
 TEST_P(Conformance, V3AreaSourceToAPoint) {
     const CaseRun r = solve_case("validation/v3_area_source.toml", GetParam());
     ASSERT_EQ(r.s.sensor_lux.size(), 1u);
+    // E = M F(dA -> A) for a point 1 m below a corner of the 1 x 1 m panel (A = B = 1):
+    // F = (1/2pi)[A/sqrt(1+A^2) atan(B/sqrt(1+A^2)) + B/sqrt(1+B^2) atan(A/sqrt(1+B^2))].
+    const double exact = 1000.0 * 2.0 * (1.0 / std::sqrt(2.0)) * std::atan(1.0 / std::sqrt(2.0)) /
+                         (2.0 * kPi);
+    EXPECT_NEAR(exact, 138.532, 1e-3);  // VALIDATION.md's value
     // The panel's patches shoot the flux their texels hold from their own triangles; texel
     // ownership along patch edges shifts it by up to a texel: 0.2 % measured, 1 % the bar.
-    EXPECT_NEAR(r.s.sensor_lux[0], 138.532, 0.01 * 138.532);
+    EXPECT_NEAR(r.s.sensor_lux[0], exact, 0.01 * exact);
     expect_all_checks_pass(r);
 }
 
