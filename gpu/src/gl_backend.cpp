@@ -129,7 +129,6 @@ public:
         opt_ = options;
         texels_ = m.texels.size();
         virtuals_ = receivers.size();
-        patches_ = m.patches.size();
         diameter_ = std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
 
         // Per-chart table: texel positions are origin + u du + v dv, nothing per texel in 3-D.
@@ -156,27 +155,11 @@ public:
             g.info[1] = g.info[2] = g.info[3] = 0;
         }
         pack_charts(m, charts);
-        std::vector<GpuTexel> texels(texels_);
         std::vector<float> unshot(std::size_t(atlas_w_) * std::size_t(atlas_h_), 0.0f);
         for (std::size_t t = 0; t < texels_; ++t) {
             const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
-            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
-            const dvec3 rel = m.texels.position[t] - ch.origin;
-            // Chart coordinates of the centroid (in cell units).
-            const double u = glm::dot(rel, ch.du) / glm::dot(ch.du, ch.du);
-            const double v = glm::dot(rel, ch.dv) / glm::dot(ch.dv, ch.dv);
-            texels[t] = {float(u), float(v), static_cast<std::uint32_t>(r.chart),
-                         static_cast<std::uint32_t>(m.texels.patch[t]), float(m.texels.area_m2[t]),
-                         mesh::whole_cell(m, t) ? 1.0f : 0.0f,
-                         static_cast<std::uint32_t>(m.texels.i[t]),
-                         static_cast<std::uint32_t>(m.texels.j[t])};
             charts[static_cast<std::size_t>(r.chart)].normal_rho[3] = float(band.rho[t]);
             unshot[atlas_index(t)] = float(band.emission[t]);
-        }
-        std::vector<std::uint32_t> ranges(2 * patches_);
-        for (std::size_t p = 0; p < patches_; ++p) {
-            ranges[2 * p] = static_cast<std::uint32_t>(m.patches[p].first_texel);
-            ranges[2 * p + 1] = static_cast<std::uint32_t>(m.patches[p].texel_count);
         }
         std::vector<float> virtuals(8 * std::max<std::size_t>(virtuals_, 1), 0.0f);
         for (std::size_t k = 0; k < virtuals_; ++k) {
@@ -185,16 +168,13 @@ public:
                 virtuals[8 * k + 4 + q] = float(receivers.normal[k][q]);
             }
         }
-        texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
         charts_buf_ = buffer(charts.data(), charts.size() * sizeof(GpuChart));
         flux_buf_ = buffer(nullptr, std::max<std::size_t>(texels_, 1) * sizeof(float));
-        ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
         virtual_H_buf_ = buffer(nullptr, std::max<std::size_t>(virtuals_, 1) * sizeof(float));
         zero_buffer(virtual_H_buf_);
         virtuals_buf_ = buffer(virtuals.data(), virtuals.size() * sizeof(float));
         regions_ = m.regions.size();
         seen_buf_ = buffer(nullptr, ((regions_ + 31) / 32 + 1) * sizeof(std::uint32_t));
-        sums_buf_ = buffer(nullptr, std::max<std::size_t>(patches_, 1) * 4 * sizeof(float));
         result_buf_ = buffer(nullptr, sizeof(GpuResult));
         const float no_table[2] = {0.0f, 0.0f};
         table_buf_ = buffer(no_table, sizeof no_table);
@@ -203,34 +183,23 @@ public:
         std::vector<float> zeros(unshot.size(), 0.0f);
         H_tex_ = float_texture(atlas_w_, atlas_h_, zeros.data());
         unshot_tex_ = float_texture(atlas_w_, atlas_h_, unshot.data());
-
-        // Occluders: non-indexed triangles with their region id per vertex.
-        const mesh::Occluders& occ = m.occluders;
-        std::vector<float> verts;
-        std::vector<std::uint32_t> ids;
-        for (std::size_t t = 0; t < occ.region.size(); ++t) {
-            for (int q = 0; q < 3; ++q) {
-                const glm::vec3& p = occ.vertices[occ.indices[3 * t + q]];
-                verts.insert(verts.end(), {p.x, p.y, p.z});
-                ids.push_back(static_cast<std::uint32_t>(occ.region[t]));
-            }
-        }
-        occluder_vertices_ = static_cast<GLsizei>(ids.size());
-        glCreateVertexArrays(1, &vao_);
-        vbo_ = buffer(verts.data(), verts.size() * sizeof(float));
-        ids_vbo_ = buffer(ids.data(), ids.size() * sizeof(std::uint32_t));
-        glVertexArrayVertexBuffer(vao_, 0, vbo_, 0, 3 * sizeof(float));
-        glVertexArrayAttribFormat(vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
-        glVertexArrayAttribBinding(vao_, 0, 0);
-        glEnableVertexArrayAttrib(vao_, 0);
-        glVertexArrayVertexBuffer(vao_, 1, ids_vbo_, 0, sizeof(std::uint32_t));
-        glVertexArrayAttribIFormat(vao_, 1, 1, GL_UNSIGNED_INT, 0);
-        glVertexArrayAttribBinding(vao_, 1, 1);
-        glEnableVertexArrayAttrib(vao_, 1);
-
+        upload_patches(m);
         for (int k = 0; k < 2; ++k) make_item_buffer(k);
         reduce();
         check_gl("upload");
+    }
+
+    /// The atlases hold texels by chart cell, so regrouping texels into new patches only
+    /// replaces the per-texel table, the patch ranges and the occluders.
+    void repatch(const mesh::SceneMesh& m, const solver::Band& /*band: per chart, unchanged*/,
+                 const std::vector<std::int32_t>& /*old_of: the atlases need no permutation*/) override {
+        m_ = &m;
+        const GLuint buffers[] = {texels_buf_, ranges_buf_, sums_buf_, vbo_, ids_vbo_};
+        glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
+        if (vao_) glDeleteVertexArrays(1, &vao_);
+        upload_patches(m);
+        reduce();
+        check_gl("repatch");
     }
 
     solver::ShotTally shoot_point(const solver::PointSource& src) override {
@@ -305,6 +274,58 @@ public:
     void set_device(std::string d) { device_ = std::move(d); }
 
 private:
+    /// What depends on how texels group into patches: the per-texel table (chart, patch,
+    /// centroid, area), the patch ranges, the per-patch sums and the occluder triangles.
+    void upload_patches(const mesh::SceneMesh& m) {
+        patches_ = m.patches.size();
+        std::vector<GpuTexel> texels(texels_);
+        for (std::size_t t = 0; t < texels_; ++t) {
+            const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
+            const dvec3 rel = m.texels.position[t] - ch.origin;
+            // Chart coordinates of the centroid (in cell units).
+            const double u = glm::dot(rel, ch.du) / glm::dot(ch.du, ch.du);
+            const double v = glm::dot(rel, ch.dv) / glm::dot(ch.dv, ch.dv);
+            texels[t] = {float(u), float(v), static_cast<std::uint32_t>(r.chart),
+                         static_cast<std::uint32_t>(m.texels.patch[t]), float(m.texels.area_m2[t]),
+                         mesh::whole_cell(m, t) ? 1.0f : 0.0f,
+                         static_cast<std::uint32_t>(m.texels.i[t]),
+                         static_cast<std::uint32_t>(m.texels.j[t])};
+        }
+        std::vector<std::uint32_t> ranges(2 * patches_);
+        for (std::size_t p = 0; p < patches_; ++p) {
+            ranges[2 * p] = static_cast<std::uint32_t>(m.patches[p].first_texel);
+            ranges[2 * p + 1] = static_cast<std::uint32_t>(m.patches[p].texel_count);
+        }
+        texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
+        ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
+        sums_buf_ = buffer(nullptr, std::max<std::size_t>(patches_, 1) * 4 * sizeof(float));
+
+        // Occluders: non-indexed triangles with their region id per vertex.
+        const mesh::Occluders& occ = m.occluders;
+        std::vector<float> verts;
+        std::vector<std::uint32_t> ids;
+        for (std::size_t t = 0; t < occ.region.size(); ++t) {
+            for (int q = 0; q < 3; ++q) {
+                const glm::vec3& p = occ.vertices[occ.indices[3 * t + q]];
+                verts.insert(verts.end(), {p.x, p.y, p.z});
+                ids.push_back(static_cast<std::uint32_t>(occ.region[t]));
+            }
+        }
+        occluder_vertices_ = static_cast<GLsizei>(ids.size());
+        glCreateVertexArrays(1, &vao_);
+        vbo_ = buffer(verts.data(), verts.size() * sizeof(float));
+        ids_vbo_ = buffer(ids.data(), ids.size() * sizeof(std::uint32_t));
+        glVertexArrayVertexBuffer(vao_, 0, vbo_, 0, 3 * sizeof(float));
+        glVertexArrayAttribFormat(vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribBinding(vao_, 0, 0);
+        glEnableVertexArrayAttrib(vao_, 0);
+        glVertexArrayVertexBuffer(vao_, 1, ids_vbo_, 0, sizeof(std::uint32_t));
+        glVertexArrayAttribIFormat(vao_, 1, 1, GL_UNSIGNED_INT, 0);
+        glVertexArrayAttribBinding(vao_, 1, 1);
+        glEnableVertexArrayAttrib(vao_, 1);
+    }
+
     /// Shelf packing: charts sorted by height, placed left to right in rows of the page
     /// width (at least 2048, or the widest chart). Fills each chart's atlas corner (info.yz).
     void pack_charts(const mesh::SceneMesh& m, std::vector<GpuChart>& charts) {
@@ -623,6 +644,10 @@ public:
     std::pair<int, double> select_shooter() override { return backend_->select_shooter(); }
     solver::ShotTally shoot_patch(int p) override { return backend_->shoot_patch(p); }
     [[nodiscard]] double unshot_lm() override { return backend_->unshot_lm(); }
+    void repatch(const mesh::SceneMesh& m, const solver::Band& b,
+                 const std::vector<std::int32_t>& old_of) override {
+        backend_->repatch(m, b, old_of);
+    }
     void read_irradiance(std::vector<double>& h, std::vector<double>& v) override {
         backend_->read_irradiance(h, v);
     }

@@ -11,6 +11,8 @@
 #include <map>
 #include <numeric>
 #include <unistd.h>
+#include <cstdio>
+#include <cstdlib>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -252,6 +254,23 @@ void clip(std::vector<dvec2>& poly, int axis, double bound, double sign,
     poly.swap(scratch);
 }
 
+/// Keeps the part of convex `poly` left of the directed line a -> b.
+void clip_half_plane(std::vector<dvec2>& poly, const dvec2& a, const dvec2& b,
+                     std::vector<dvec2>& scratch) {
+    scratch.clear();
+    const dvec2 d = b - a;
+    const auto side = [&](const dvec2& p) { return d.x * (p.y - a.y) - d.y * (p.x - a.x); };
+    const std::size_t n = poly.size();
+    for (std::size_t k = 0; k < n; ++k) {
+        const dvec2& p = poly[k];
+        const dvec2& q = poly[(k + 1) % n];
+        const double sp = side(p), sq = side(q);
+        if (sp >= 0) scratch.push_back(p);
+        if ((sp >= 0) != (sq >= 0)) scratch.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+    poly.swap(scratch);
+}
+
 std::int64_t default_texel_limit() {
     // Each texel costs about 200 bytes across mesh and solver arrays; allow half of RAM.
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
@@ -267,146 +286,273 @@ struct PlaneFrame {
     [[nodiscard]] dvec3 to3(const dvec2& q) const { return origin + q.x * u + q.y * v; }
 };
 
-}  // namespace
+dvec2 to2(const Face& f, const dvec3& p) {
+    return {glm::dot(p - f.origin, f.u), glm::dot(p - f.origin, f.v)};
+}
 
-SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
-    SceneMesh m;
-    std::vector<FaceInput> faces;
-    collect_faces(c, faces, m.warnings);
+/// The face's triangles clipped against its chart cells: per cell the covered area, its
+/// first moment, and the triangle covering the most of it (-1: none).
+struct Cover {
+    std::vector<double> area;
+    std::vector<dvec2> moment;
+    std::vector<int> owner;
+};
 
-    // Plane frames and 2-D boundaries; validate geometry before anything large is allocated.
-    struct Prepared {
-        PlaneFrame frame;
-        std::vector<Segment2> boundary;
-        dvec2 lo, hi;
-        int nu = 0, nv = 0;
-    };
-    std::vector<Prepared> prep(faces.size());
-    std::int64_t cells = 0;
-    for (std::size_t k = 0; k < faces.size(); ++k) {
-        FaceInput& in = faces[k];
-        const scene::Surface& s = c.surfaces[static_cast<std::size_t>(in.surface)];
-        if (!in.loops.empty()) {
-            const dvec3 n = newell_normal(in.loops[0]);
-            if (glm::length(n) <= 0.0) {
-                throw scene::InputError(s.loc, fmt::format("surface '{}' has zero area", s.name));
-            }
-            in.normal = glm::normalize(n);
-            in.u_hint = in.loops[0][1] - in.loops[0][0];
-            for (const auto& loop : in.loops) {
-                for (std::size_t i = 0; i < loop.size(); ++i) {
-                    in.segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
+Cover cover_cells(const Face& f) {
+    const std::size_t ncell = std::size_t(f.nu) * std::size_t(f.nv);
+    Cover c{std::vector<double>(ncell, 0.0), std::vector<dvec2>(ncell, dvec2(0.0)),
+            std::vector<int>(ncell, -1)};
+    std::vector<double> best(ncell, 0.0);
+    std::vector<dvec2> poly, scratch;
+    for (std::size_t t = 0; t < f.triangles.size(); ++t) {
+        const auto& tri = f.triangles[t];
+        const dvec2 tlo = glm::min(tri[0], glm::min(tri[1], tri[2])) - f.lo;
+        const dvec2 thi = glm::max(tri[0], glm::max(tri[1], tri[2])) - f.lo;
+        const int i0 = std::clamp(int(std::floor(tlo.x / f.cell.x)), 0, f.nu - 1);
+        const int i1 = std::clamp(int(std::floor(thi.x / f.cell.x)), 0, f.nu - 1);
+        const int j0 = std::clamp(int(std::floor(tlo.y / f.cell.y)), 0, f.nv - 1);
+        const int j1 = std::clamp(int(std::floor(thi.y / f.cell.y)), 0, f.nv - 1);
+        for (int j = j0; j <= j1; ++j) {
+            for (int i = i0; i <= i1; ++i) {
+                poly.assign(tri.begin(), tri.end());
+                const double x0 = f.lo.x + i * f.cell.x, y0 = f.lo.y + j * f.cell.y;
+                clip(poly, 0, x0, 1.0, scratch);
+                if (poly.size() >= 3) clip(poly, 0, x0 + f.cell.x, -1.0, scratch);
+                if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
+                if (poly.size() >= 3) clip(poly, 1, y0 + f.cell.y, -1.0, scratch);
+                if (poly.size() < 3) continue;
+                double a;
+                dvec2 mom;
+                polygon_moments(poly, a, mom);
+                if (a <= 0.0) continue;
+                const std::size_t id = std::size_t(j) * std::size_t(f.nu) + std::size_t(i);
+                c.area[id] += a;
+                c.moment[id] += mom;
+                if (a > best[id]) {
+                    best[id] = a;
+                    c.owner[id] = static_cast<int>(t);
                 }
             }
         }
-        PlaneFrame& f = prep[k].frame;
-        f.normal = in.normal;
-        f.origin = in.segments[0][0];
-        dvec3 u = in.u_hint - glm::dot(in.u_hint, f.normal) * f.normal;
-        if (glm::length(u) < 1e-12) u = glm::cross(f.normal, dvec3(1, 0, 0));
-        if (glm::length(u) < 1e-12) u = glm::cross(f.normal, dvec3(0, 1, 0));
-        f.u = glm::normalize(u);
-        f.v = glm::cross(f.normal, f.u);
-        prep[k].lo = dvec2(std::numeric_limits<double>::max());
-        prep[k].hi = dvec2(-std::numeric_limits<double>::max());
-        for (const auto& [a, b] : in.segments) {
-            const dvec2 a2 = f.to2(a), b2 = f.to2(b);
-            prep[k].boundary.push_back({a2, b2});
-            prep[k].lo = glm::min(prep[k].lo, glm::min(a2, b2));
-            prep[k].hi = glm::max(prep[k].hi, glm::max(a2, b2));
-        }
-        const dvec2 ext = prep[k].hi - prep[k].lo;
-        const double h = settings.texel_size_m;
-        prep[k].nu = std::max(1, static_cast<int>(std::ceil(ext.x / h - 1e-9)));
-        prep[k].nv = std::max(1, static_cast<int>(std::ceil(ext.y / h - 1e-9)));
-        cells += std::int64_t(prep[k].nu) * prep[k].nv * (in.two_sided ? 2 : 1);
     }
-    const std::int64_t limit = settings.max_texels > 0 ? settings.max_texels : default_texel_limit();
-    if (cells > limit) {
-        throw scene::InputError(
-            c.solver.loc,
-            fmt::format("texel_size_m = {} needs up to {} texels, more than the {} this machine's "
-                        "memory allows; raise texel_size_m",
-                        settings.texel_size_m, cells, limit));
-    }
+    return c;
+}
 
+/// Size wanted at a point: the value of the chart cell it falls in.
+SizeField size_field(const Face& f) {
+    return [&f](const dvec2& p) {
+        const int i = std::clamp(int(std::floor((p.x - f.lo.x) / f.cell.x)), 0, f.nu - 1);
+        const int j = std::clamp(int(std::floor((p.y - f.lo.y) / f.cell.y)), 0, f.nv - 1);
+        return f.size_m[std::size_t(j) * std::size_t(f.nu) + std::size_t(i)];
+    };
+}
+
+double mesh_tolerance(const std::vector<Face>& faces) {
+    double extent = 1.0;
+    for (const Face& f : faces) {
+        for (const auto& [a, b] : f.boundary) {
+            extent = std::max({extent, glm::length(f.to3(a)), glm::length(f.to3(b))});
+        }
+    }
+    return 1e-9 * extent;
+}
+
+/// Squared distance from q to the nearest of the face's boundary segments.
+double boundary_distance2(const Face& f, const dvec2& q) {
+    double best = std::numeric_limits<double>::max();
+    for (const auto& [a, b] : f.boundary) {
+        const dvec2 d = b - a;
+        const double len2 = glm::dot(d, d);
+        const double s = len2 > 0.0 ? std::clamp(glm::dot(q - a, d) / len2, 0.0, 1.0) : 0.0;
+        const dvec2 off = q - (a + s * d);
+        best = std::min(best, glm::dot(off, off));
+    }
+    return best;
+}
+
+/// The triangle vertices of a face that lie on its boundary, in world space.
+std::vector<dvec3> boundary_vertices(const Face& f, double tol) {
+    std::vector<dvec2> seen;
+    std::vector<dvec3> out;
+    for (const auto& tri : f.triangles) {
+        for (const dvec2& q : tri) {
+            if (boundary_distance2(f, q) > tol * tol) continue;
+            bool dup = false;
+            for (const dvec2& s : seen) dup = dup || glm::dot(s - q, s - q) <= tol * tol;
+            if (dup) continue;
+            seen.push_back(q);
+            out.push_back(f.to3(q));
+        }
+    }
+    return out;
+}
+
+struct Box3 {
+    dvec3 lo{std::numeric_limits<double>::max()}, hi{-std::numeric_limits<double>::max()};
+    [[nodiscard]] bool touches(const Box3& o, double tol) const {
+        return glm::all(glm::lessThanEqual(lo, o.hi + tol)) &&
+               glm::all(glm::lessThanEqual(o.lo, hi + tol));
+    }
+};
+
+Box3 face_box(const Face& f) {
+    Box3 b;
+    for (const auto& [p, q] : f.boundary) {
+        for (const dvec3& w : {f.to3(p), f.to3(q)}) {
+            b.lo = glm::min(b.lo, w);
+            b.hi = glm::max(b.hi, w);
+        }
+    }
+    return b;
+}
+
+/// Boundary vertices of `from` that sit inside an edge of `to`'s boundary where `to` has no
+/// vertex (T-junctions), in `to`'s frame.
+std::vector<dvec2> missing_vertices(const Face& to, const std::vector<dvec3>& to_vertices,
+                                    const std::vector<dvec3>& from_vertices, double tol) {
+    std::vector<dvec2> out;
+    for (const dvec3& p : from_vertices) {
+        if (std::abs(glm::dot(p - to.origin, to.normal)) > tol) continue;
+        const dvec2 q = to2(to, p);
+        if (boundary_distance2(to, q) > tol * tol) continue;
+        bool have = false;
+        for (const dvec3& w : to_vertices) have = have || glm::distance(w, p) <= tol;
+        if (!have) out.push_back(q);
+    }
+    return out;
+}
+
+/// Triangulates the marked faces, then makes shared boundaries conform: a vertex of one
+/// face's triangulation on another's boundary becomes a vertex there too, re-meshing that
+/// face, until no face gains a point. Returns the T-junctions left (0 unless the rounds ran
+/// out).
+std::size_t conform(std::vector<Face>& faces, std::vector<char> dirty, double tol) {
+    const std::size_t n = faces.size();
+    std::vector<Box3> boxes(n);
+    std::vector<std::vector<dvec3>> verts(n);
+    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(faces[k]);
+    constexpr int kRounds = 8;
+    std::size_t left = 0;
+    for (int round = 0; round <= kRounds; ++round) {
+        for (std::size_t k = 0; k < n; ++k) {
+            if (!dirty[k] && !verts[k].empty()) continue;
+            Face& f = faces[k];
+            if (dirty[k]) f.triangles = triangulate_region(f.boundary, f.splits, size_field(f), tol);
+            verts[k] = boundary_vertices(f, tol);
+        }
+        std::fill(dirty.begin(), dirty.end(), 0);
+        left = 0;
+        for (std::size_t a = 0; a < n; ++a) {
+            for (std::size_t b = 0; b < n; ++b) {
+                if (a == b || !boxes[a].touches(boxes[b], tol)) continue;
+                std::vector<dvec2> gain = missing_vertices(faces[a], verts[a], verts[b], tol);
+                left += gain.size();
+                if (round == kRounds || gain.empty()) continue;
+                faces[a].splits.insert(faces[a].splits.end(), gain.begin(), gain.end());
+                dirty[a] = 1;
+            }
+        }
+        if (left == 0) break;
+    }
+    return left;
+}
+
+/// A texel before it is placed in patch order.
+struct TexelRecord {
+    int cell = 0;          ///< in the face's (front) chart: j * nu + i
+    double area = 0.0, fraction = 0.0;
+    dvec3 position{0.0};
+    int old = -1;          ///< its index in the previous texel order (repatch)
+};
+
+/// Gives each triangle that owns no texel the texel it covers most, taken from a triangle
+/// that owns others, so that every triangle is a patch and the patches tile the face (small
+/// triangles along a finely split boundary can lose every cell to larger neighbours).
+void steal_texels(const Face& f, std::vector<std::vector<const TexelRecord*>>& owned) {
+    std::vector<int> owner_of;  // per cell: the triangle owning its texel (-1: none)
     std::vector<dvec2> poly, scratch;
-    for (std::size_t k = 0; k < faces.size(); ++k) {
-        const FaceInput& in = faces[k];
-        const Prepared& pr = prep[k];
-        const scene::Surface& s = c.surfaces[static_cast<std::size_t>(in.surface)];
-        const std::vector<Triangle2> tris = triangulate_region(pr.boundary, settings.patch_size_m);
-        if (tris.empty()) {
-            throw scene::InputError(s.loc,
-                                    fmt::format("surface '{}' encloses no area", in.name));
+    for (std::size_t t = 0; t < f.triangles.size(); ++t) {
+        if (!owned[t].empty()) continue;
+        if (owner_of.empty()) {
+            owner_of.assign(std::size_t(f.nu) * std::size_t(f.nv), -1);
+            for (std::size_t o = 0; o < owned.size(); ++o) {
+                for (const TexelRecord* r : owned[o]) owner_of[std::size_t(r->cell)] = int(o);
+            }
         }
-        const dvec2 cell{(pr.hi.x - pr.lo.x) / pr.nu, (pr.hi.y - pr.lo.y) / pr.nv};
-        const double cell_area = cell.x * cell.y;
-        const std::size_t ncell = std::size_t(pr.nu) * std::size_t(pr.nv);
+        const auto& tri = f.triangles[t];
+        const dvec2 lo = glm::min(tri[0], glm::min(tri[1], tri[2])) - f.lo;
+        const dvec2 hi = glm::max(tri[0], glm::max(tri[1], tri[2])) - f.lo;
+        double best = 0.0;
+        int cell = -1;
+        for (int j = std::max(0, int(lo.y / f.cell.y)); j <= std::min(f.nv - 1, int(hi.y / f.cell.y)); ++j) {
+            for (int i = std::max(0, int(lo.x / f.cell.x)); i <= std::min(f.nu - 1, int(hi.x / f.cell.x)); ++i) {
+                const int id = j * f.nu + i;
+                const int o = owner_of[std::size_t(id)];
+                if (o < 0 || owned[std::size_t(o)].size() < 2) continue;
+                poly.assign(tri.begin(), tri.end());
+                const double x0 = f.lo.x + i * f.cell.x, y0 = f.lo.y + j * f.cell.y;
+                clip(poly, 0, x0, 1.0, scratch);
+                if (poly.size() >= 3) clip(poly, 0, x0 + f.cell.x, -1.0, scratch);
+                if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
+                if (poly.size() >= 3) clip(poly, 1, y0 + f.cell.y, -1.0, scratch);
+                if (poly.size() < 3) continue;
+                double a;
+                dvec2 mom;
+                polygon_moments(poly, a, mom);
+                if (a > best) {
+                    best = a;
+                    cell = id;
+                }
+            }
+        }
+        if (cell < 0) continue;
+        auto& from = owned[std::size_t(owner_of[std::size_t(cell)])];
+        const auto it = std::find_if(from.begin(), from.end(),
+                                     [&](const TexelRecord* r) { return r->cell == cell; });
+        owned[t].push_back(*it);
+        from.erase(it);
+        owner_of[std::size_t(cell)] = static_cast<int>(t);
+    }
+}
 
-        // Clip every triangle against the cells its bounding box covers.
-        std::vector<double> area(ncell, 0.0), best(ncell, 0.0);
-        std::vector<dvec2> moment(ncell, dvec2(0.0));
-        std::vector<int> owner(ncell, -1);
-        for (std::size_t t = 0; t < tris.size(); ++t) {
-            const Triangle2& tri = tris[t];
-            const dvec2 tlo = glm::min(tri[0], glm::min(tri[1], tri[2])) - pr.lo;
-            const dvec2 thi = glm::max(tri[0], glm::max(tri[1], tri[2])) - pr.lo;
-            const int i0 = std::clamp(int(std::floor(tlo.x / cell.x)), 0, pr.nu - 1);
-            const int i1 = std::clamp(int(std::floor(thi.x / cell.x)), 0, pr.nu - 1);
-            const int j0 = std::clamp(int(std::floor(tlo.y / cell.y)), 0, pr.nv - 1);
-            const int j1 = std::clamp(int(std::floor(thi.y / cell.y)), 0, pr.nv - 1);
-            for (int j = j0; j <= j1; ++j) {
-                for (int i = i0; i <= i1; ++i) {
-                    poly.assign(tri.begin(), tri.end());
-                    const double x0 = pr.lo.x + i * cell.x, y0 = pr.lo.y + j * cell.y;
-                    clip(poly, 0, x0, 1.0, scratch);
-                    if (poly.size() >= 3) clip(poly, 0, x0 + cell.x, -1.0, scratch);
-                    if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
-                    if (poly.size() >= 3) clip(poly, 1, y0 + cell.y, -1.0, scratch);
-                    if (poly.size() < 3) continue;
-                    double a;
-                    dvec2 mom;
-                    polygon_moments(poly, a, mom);
-                    if (a <= 0.0) continue;
-                    const std::size_t id = std::size_t(j) * pr.nu + i;
-                    area[id] += a;
-                    moment[id] += mom;
-                    if (a > best[id]) {
-                        best[id] = a;
-                        owner[id] = static_cast<int>(t);
+/// Rebuilds patches, the patch-major texel order and the occluders from every face's
+/// triangles; records[r] are region r's texels. Triangles that own no texel stay occluders
+/// but do not shoot (their area's texels belong to neighbours). Returns each new texel's
+/// record's `old`.
+std::vector<std::int32_t> assemble(SceneMesh& m,
+                                   const std::vector<std::vector<TexelRecord>>& records) {
+    std::vector<std::int32_t> old;
+    m.patches.clear();
+    m.texels = Texels{};
+    m.occluders = Occluders{};
+    for (const Face& f : m.faces) {
+        const Cover cover = cover_cells(f);
+        const int sides = f.two_sided ? 2 : 1;
+        for (int side = 0; side < sides; ++side) {
+            const int region = f.region + side;
+            Region& r = m.regions[static_cast<std::size_t>(region)];
+            r.first_patch = static_cast<int>(m.patches.size());
+            std::vector<std::vector<const TexelRecord*>> owned(f.triangles.size());
+            for (const TexelRecord& rec : records[static_cast<std::size_t>(region)]) {
+                int t = cover.owner[static_cast<std::size_t>(rec.cell)];
+                if (t < 0) {  // numerically uncovered: the triangle with the nearest centroid
+                    const dvec2 q = to2(f, rec.position);
+                    double best = std::numeric_limits<double>::max();
+                    for (std::size_t k = 0; k < f.triangles.size(); ++k) {
+                        const auto& tri = f.triangles[k];
+                        const dvec2 c = (tri[0] + tri[1] + tri[2]) / 3.0;
+                        if (glm::dot(c - q, c - q) < best) {
+                            best = glm::dot(c - q, c - q);
+                            t = static_cast<int>(k);
+                        }
                     }
                 }
+                owned[static_cast<std::size_t>(t)].push_back(&rec);
             }
-        }
-
-        for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) {
-            Region r;
-            r.name = in.name;
-            r.surface = in.surface;
-            r.box_face = in.box_face;
-            r.back = side == 1;
-            r.material = in.material;
-            r.bc = in.bc;
-            // The back side mirrors the frame: swapping u and v flips u x v.
-            const PlaneFrame& f = pr.frame;
-            r.origin = f.to3(pr.lo);
-            r.u = side == 0 ? f.u : f.v;
-            r.v = side == 0 ? f.v : f.u;
-            r.normal = side == 0 ? f.normal : -f.normal;
-            const int region = static_cast<int>(m.regions.size());
-            r.first_patch = static_cast<int>(m.patches.size());
-
-            // Patches keep CGAL's triangles; those that own no texel merge into their
-            // neighbours' texels (the area stays counted) and do not shoot on their own.
-            std::vector<int> patch_of(tris.size(), -1);
-            std::vector<std::vector<std::size_t>> owned(tris.size());
-            for (std::size_t id = 0; id < ncell; ++id) {
-                if (owner[id] >= 0) owned[static_cast<std::size_t>(owner[id])].push_back(id);
-            }
-            for (std::size_t t = 0; t < tris.size(); ++t) {
+            steal_texels(f, owned);
+            for (std::size_t t = 0; t < f.triangles.size(); ++t) {
                 dvec3 p[3];
-                for (int q = 0; q < 3; ++q) p[q] = f.to3(tris[t][q]);
+                for (int q = 0; q < 3; ++q) p[q] = f.to3(f.triangles[t][q]);
                 if (side == 1) std::swap(p[1], p[2]);
                 if (side == 0) {
                     for (int q = 0; q < 3; ++q) {
@@ -425,32 +571,190 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
                 pa.shape_area_m2 = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
                 pa.first_texel = static_cast<int>(m.texels.size());
                 const int patch = static_cast<int>(m.patches.size());
-                for (std::size_t id : owned[t]) {
-                    const int i = int(id % std::size_t(pr.nu)), j = int(id / std::size_t(pr.nu));
-                    const dvec2 centroid = moment[id] / area[id];
-                    m.texels.position.push_back(f.to3(centroid));
-                    m.texels.area_m2.push_back(area[id]);
-                    m.texels.cell_fraction.push_back(std::min(1.0, area[id] / cell_area));
+                for (const TexelRecord* rec : owned[t]) {
+                    const int i = rec->cell % f.nu, j = rec->cell / f.nu;
+                    m.texels.position.push_back(rec->position);
+                    m.texels.area_m2.push_back(rec->area);
+                    m.texels.cell_fraction.push_back(rec->fraction);
                     m.texels.patch.push_back(patch);
                     m.texels.region.push_back(region);
                     // Chart (i, j) in this side's frame: the back side has u and v swapped.
                     m.texels.i.push_back(side == 0 ? i : j);
                     m.texels.j.push_back(side == 0 ? j : i);
-                    pa.area_m2 += area[id];
+                    old.push_back(rec->old);
+                    pa.area_m2 += rec->area;
                 }
                 pa.texel_count = static_cast<int>(owned[t].size());
                 m.patches.push_back(pa);
-                patch_of[t] = patch;
             }
             r.patch_count = static_cast<int>(m.patches.size()) - r.first_patch;
-            for (std::size_t id = 0; id < ncell; ++id) r.area_m2 += area[id];
+        }
+    }
+    return old;
+}
+
+/// Warns about regions of different surfaces that overlap in one plane: which of the two a
+/// ray or the item buffer sees there is arbitrary (z-fighting).
+void warn_coplanar_overlaps(SceneMesh& m, double tol) {
+    const std::size_t n = m.faces.size();
+    std::vector<Box3> boxes(n);
+    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(m.faces[k]);
+    std::vector<dvec2> poly, scratch;
+    for (std::size_t a = 0; a < n; ++a) {
+        const Face& fa = m.faces[a];
+        for (std::size_t b = a + 1; b < n; ++b) {
+            const Face& fb = m.faces[b];
+            if (!boxes[a].touches(boxes[b], tol)) continue;
+            if (std::abs(std::abs(glm::dot(fa.normal, fb.normal)) - 1.0) > 1e-9) continue;
+            if (std::abs(glm::dot(fb.origin - fa.origin, fa.normal)) > tol) continue;
+            // Overlap area: every triangle of b clipped by every triangle of a, in a's frame.
+            double overlap = 0.0;
+            for (const auto& tb : fb.triangles) {
+                std::array<dvec2, 3> q = {to2(fa, fb.to3(tb[0])), to2(fa, fb.to3(tb[1])),
+                                          to2(fa, fb.to3(tb[2]))};
+                const double orient = (q[1].x - q[0].x) * (q[2].y - q[0].y) -
+                                      (q[1].y - q[0].y) * (q[2].x - q[0].x);
+                if (orient < 0.0) std::swap(q[1], q[2]);
+                for (const auto& ta : fa.triangles) {
+                    poly.assign(q.begin(), q.end());
+                    for (int e = 0; e < 3 && poly.size() >= 3; ++e) {
+                        clip_half_plane(poly, ta[e], ta[(e + 1) % 3], scratch);
+                    }
+                    if (poly.size() < 3) continue;
+                    double area;
+                    dvec2 mom;
+                    polygon_moments(poly, area, mom);
+                    overlap += std::max(0.0, area);
+                }
+            }
+            const Region& ra = m.regions[static_cast<std::size_t>(fa.region)];
+            const Region& rb = m.regions[static_cast<std::size_t>(fb.region)];
+            if (overlap > 1e-6 * std::min(ra.area_m2, rb.area_m2)) {
+                m.warnings.push_back(fmt::format(
+                    "surfaces '{}' and '{}' overlap in one plane over {:.4g} m^2: which one is "
+                    "seen there is arbitrary; move one of them off the other or cut it out",
+                    ra.name, rb.name, overlap));
+            }
+        }
+    }
+}
+
+}  // namespace
+
+SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
+    SceneMesh m;
+    std::vector<FaceInput> inputs;
+    collect_faces(c, inputs, m.warnings);
+
+    // Plane frames, 2-D boundaries and chart sizes; validate before anything large is
+    // allocated.
+    std::int64_t cells = 0;
+    m.faces.resize(inputs.size());
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+        FaceInput& in = inputs[k];
+        const scene::Surface& s = c.surfaces[static_cast<std::size_t>(in.surface)];
+        if (!in.loops.empty()) {
+            const dvec3 n = newell_normal(in.loops[0]);
+            if (glm::length(n) <= 0.0) {
+                throw scene::InputError(s.loc, fmt::format("surface '{}' has zero area", s.name));
+            }
+            in.normal = glm::normalize(n);
+            in.u_hint = in.loops[0][1] - in.loops[0][0];
+            for (const auto& loop : in.loops) {
+                for (std::size_t i = 0; i < loop.size(); ++i) {
+                    in.segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
+                }
+            }
+        }
+        PlaneFrame f;
+        f.normal = in.normal;
+        f.origin = in.segments[0][0];
+        dvec3 u = in.u_hint - glm::dot(in.u_hint, f.normal) * f.normal;
+        if (glm::length(u) < 1e-12) u = glm::cross(f.normal, dvec3(1, 0, 0));
+        if (glm::length(u) < 1e-12) u = glm::cross(f.normal, dvec3(0, 1, 0));
+        f.u = glm::normalize(u);
+        f.v = glm::cross(f.normal, f.u);
+        Face& face = m.faces[k];
+        face.origin = f.origin;
+        face.u = f.u;
+        face.v = f.v;
+        face.normal = f.normal;
+        face.two_sided = in.two_sided;
+        dvec2 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+        for (const auto& [a, b] : in.segments) {
+            const dvec2 a2 = f.to2(a), b2 = f.to2(b);
+            face.boundary.push_back({a2, b2});
+            lo = glm::min(lo, glm::min(a2, b2));
+            hi = glm::max(hi, glm::max(a2, b2));
+        }
+        const dvec2 ext = hi - lo;
+        const double h = settings.texel_size_m;
+        face.nu = std::max(1, static_cast<int>(std::ceil(ext.x / h - 1e-9)));
+        face.nv = std::max(1, static_cast<int>(std::ceil(ext.y / h - 1e-9)));
+        face.lo = lo;
+        face.cell = {ext.x / face.nu, ext.y / face.nv};
+        cells += std::int64_t(face.nu) * face.nv * (in.two_sided ? 2 : 1);
+    }
+    const std::int64_t limit = settings.max_texels > 0 ? settings.max_texels : default_texel_limit();
+    if (cells > limit) {
+        throw scene::InputError(
+            c.solver.loc,
+            fmt::format("texel_size_m = {} needs up to {} texels, more than the {} this machine's "
+                        "memory allows; raise texel_size_m",
+                        settings.texel_size_m, cells, limit));
+    }
+
+    for (Face& f : m.faces) {
+        f.size_m.assign(std::size_t(f.nu) * std::size_t(f.nv), settings.patch_size_m);
+    }
+    const double tol = mesh_tolerance(m.faces);
+    if (conform(m.faces, std::vector<char>(m.faces.size(), 1), tol) > 0) {
+        m.warnings.push_back("patch boundaries of adjacent surfaces did not fully conform: "
+                             "a few T-junctions remain along shared edges");
+    }
+
+    // Regions and charts, one per side; texels are the chart cells the region covers.
+    std::vector<std::vector<TexelRecord>> records;
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+        const FaceInput& in = inputs[k];
+        Face& face = m.faces[k];
+        if (face.triangles.empty()) {
+            throw scene::InputError(c.surfaces[static_cast<std::size_t>(in.surface)].loc,
+                                    fmt::format("surface '{}' encloses no area", in.name));
+        }
+        const Cover cover = cover_cells(face);
+        const double cell_area = face.cell.x * face.cell.y;
+        std::vector<TexelRecord> cover_records;
+        double area = 0.0;
+        for (std::size_t id = 0; id < cover.area.size(); ++id) {
+            area += cover.area[id];
+            if (cover.area[id] <= 0.0) continue;
+            cover_records.push_back({static_cast<int>(id), cover.area[id],
+                                     std::min(1.0, cover.area[id] / cell_area),
+                                     face.to3(cover.moment[id] / cover.area[id]), -1});
+        }
+        face.region = static_cast<int>(m.regions.size());
+        for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) {
+            Region r;
+            r.name = in.name;
+            r.surface = in.surface;
+            r.box_face = in.box_face;
+            r.back = side == 1;
+            r.material = in.material;
+            r.bc = in.bc;
+            r.area_m2 = area;
+            // The back side mirrors the frame: swapping u and v flips u x v.
+            r.origin = face.to3(face.lo);
+            r.u = side == 0 ? face.u : face.v;
+            r.v = side == 0 ? face.v : face.u;
+            r.normal = side == 0 ? face.normal : -face.normal;
             Chart ch;
-            ch.region = region;
+            ch.region = static_cast<int>(m.regions.size());
             ch.origin = r.origin;
-            ch.du = r.u * (side == 0 ? cell.x : cell.y);
-            ch.dv = r.v * (side == 0 ? cell.y : cell.x);
-            ch.nu = side == 0 ? pr.nu : pr.nv;
-            ch.nv = side == 0 ? pr.nv : pr.nu;
+            ch.du = r.u * (side == 0 ? face.cell.x : face.cell.y);
+            ch.dv = r.v * (side == 0 ? face.cell.y : face.cell.x);
+            ch.nu = side == 0 ? face.nu : face.nv;
+            ch.nv = side == 0 ? face.nv : face.nu;
             r.chart = static_cast<int>(m.charts.size());
             m.charts.push_back(ch);
             m.total_area_m2 += r.area_m2;
@@ -459,8 +763,11 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
                 m.surface_names.push_back(r.name);
             }
             m.regions.push_back(std::move(r));
+            records.push_back(cover_records);
         }
     }
+    assemble(m, records);
+    warn_coplanar_overlaps(m, tol);
     m.bounds_min = dvec3(std::numeric_limits<double>::max());
     m.bounds_max = dvec3(-std::numeric_limits<double>::max());
     for (const auto& p : m.occluders.vertices) {
@@ -468,6 +775,81 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
         m.bounds_max = glm::max(m.bounds_max, dvec3(p));
     }
     return m;
+}
+
+std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch_size_m,
+                                  int* faces_changed) {
+    // Wanted size per cell of each face: the smallest any side's patch there asks for.
+    std::vector<std::vector<double>> wanted(m.faces.size());
+    std::vector<int> face_of(m.regions.size(), -1);
+    for (std::size_t k = 0; k < m.faces.size(); ++k) {
+        const Face& f = m.faces[k];
+        wanted[k].assign(f.size_m.size(), std::numeric_limits<double>::infinity());
+        face_of[static_cast<std::size_t>(f.region)] = static_cast<int>(k);
+        if (f.two_sided) face_of[static_cast<std::size_t>(f.region) + 1] = static_cast<int>(k);
+    }
+    const auto cell_of = [&](std::size_t t, const Face& f) {
+        const bool back = m.regions[static_cast<std::size_t>(m.texels.region[t])].back;
+        const int i = back ? m.texels.j[t] : m.texels.i[t];
+        const int j = back ? m.texels.i[t] : m.texels.j[t];
+        return j * f.nu + i;
+    };
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        const auto k = static_cast<std::size_t>(face_of[static_cast<std::size_t>(m.texels.region[t])]);
+        double& w = wanted[k][static_cast<std::size_t>(cell_of(t, m.faces[k]))];
+        w = std::min(w, patch_size_m[static_cast<std::size_t>(m.texels.patch[t])]);
+    }
+    std::vector<char> dirty(m.faces.size(), 0);
+    int changed = 0;
+    for (std::size_t k = 0; k < m.faces.size(); ++k) {
+        Face& f = m.faces[k];
+        for (std::size_t id = 0; id < f.size_m.size(); ++id) {
+            const double w = wanted[k][id];
+            if (!std::isfinite(w) || std::abs(w - f.size_m[id]) <= 1e-12 * f.size_m[id]) continue;
+            f.size_m[id] = w;
+            dirty[k] = 1;
+        }
+        if (dirty[k]) {
+            f.splits.clear();
+            ++changed;
+        }
+    }
+    if (faces_changed) *faces_changed = changed;
+    std::vector<std::int32_t> old_of(m.texels.size());
+    if (changed == 0) {
+        std::iota(old_of.begin(), old_of.end(), 0);
+        return old_of;
+    }
+    if (conform(m.faces, dirty, mesh_tolerance(m.faces)) > 0) {
+        m.warnings.push_back("patch boundaries of adjacent surfaces did not fully conform "
+                             "after refinement: a few T-junctions remain along shared edges");
+    }
+    std::vector<std::vector<TexelRecord>> records(m.regions.size());
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        const auto r = static_cast<std::size_t>(m.texels.region[t]);
+        const Face& f = m.faces[static_cast<std::size_t>(face_of[r])];
+        records[r].push_back({cell_of(t, f), m.texels.area_m2[t], m.texels.cell_fraction[t],
+                              m.texels.position[t], static_cast<int>(t)});
+    }
+    return assemble(m, records);
+}
+
+std::size_t count_t_junctions(const SceneMesh& m) {
+    const double tol = mesh_tolerance(m.faces);
+    std::vector<std::vector<dvec3>> verts;
+    std::vector<Box3> boxes;
+    for (const Face& f : m.faces) {
+        verts.push_back(boundary_vertices(f, tol));
+        boxes.push_back(face_box(f));
+    }
+    std::size_t count = 0;
+    for (std::size_t a = 0; a < m.faces.size(); ++a) {
+        for (std::size_t b = 0; b < m.faces.size(); ++b) {
+            if (a == b || !boxes[a].touches(boxes[b], tol)) continue;
+            count += missing_vertices(m.faces[a], verts[a], verts[b], tol).size();
+        }
+    }
+    return count;
 }
 
 std::vector<int> find_regions(const SceneMesh& m, const std::string& name) {

@@ -86,34 +86,28 @@ public:
 
     void upload(const mesh::SceneMesh& mesh, const mesh::VirtualReceivers& receivers,
                 const Band& band, const BackendOptions& options) override {
-        m_ = &mesh;
         recv_ = receivers;
-        band_ = band;
         opt_ = options;
-        const std::size_t nt = mesh.texels.size();
-        H_.assign(nt, 0.0);
+        H_.assign(mesh.texels.size(), 0.0);
         unshot_B_ = band.emission;
-        F_.assign(nt, 0.0);
         vH_.assign(recv_.size(), 0.0);
         vF_.assign(recv_.size(), 0.0);
-        const std::size_t np = mesh.patches.size();
-        patch_unshot_.assign(np, 0.0);
-        arrived_.assign(np, 0.0);
-        absorbed_.assign(np, 0.0);
-        reflected_.assign(np, 0.0);
-        for (std::size_t p = 0; p < np; ++p) {
-            CompensatedSum s;
-            for_texels(p, [&](std::size_t t) { s.add(unshot_B_[t] * mesh.texels.area_m2[t]); });
-            patch_unshot_[p] = s.value();
-        }
-        texel_normal_.resize(nt);
-        for (std::size_t t = 0; t < nt; ++t) {
-            texel_normal_[t] = mesh.regions[static_cast<std::size_t>(mesh.texels.region[t])].normal;
-        }
         samples_ = triangle_samples(options.shooter_samples);
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = 1e-7 * diameter_;
-        build_embree();
+        set_patches(mesh, band);
+    }
+
+    void repatch(const mesh::SceneMesh& mesh, const Band& band,
+                 const std::vector<std::int32_t>& old_of) override {
+        const auto permute = [&](std::vector<double>& x) {
+            std::vector<double> y(old_of.size());
+            for (std::size_t t = 0; t < old_of.size(); ++t) y[t] = x[static_cast<std::size_t>(old_of[t])];
+            x.swap(y);
+        };
+        permute(H_);
+        permute(unshot_B_);
+        set_patches(mesh, band);
     }
 
     ShotTally shoot_point(const PointSource& src) override {
@@ -227,6 +221,29 @@ public:
     [[nodiscard]] StageTimes times() const override { return times_; }
 
 private:
+    /// What depends on the grouping of texels into patches (per-texel H and unshot are set).
+    void set_patches(const mesh::SceneMesh& mesh, const Band& band) {
+        m_ = &mesh;
+        band_ = band;
+        const std::size_t nt = mesh.texels.size();
+        F_.assign(nt, 0.0);
+        const std::size_t np = mesh.patches.size();
+        patch_unshot_.assign(np, 0.0);
+        arrived_.assign(np, 0.0);
+        absorbed_.assign(np, 0.0);
+        reflected_.assign(np, 0.0);
+        for (std::size_t p = 0; p < np; ++p) {
+            CompensatedSum s;
+            for_texels(p, [&](std::size_t t) { s.add(unshot_B_[t] * mesh.texels.area_m2[t]); });
+            patch_unshot_[p] = s.value();
+        }
+        texel_normal_.resize(nt);
+        for (std::size_t t = 0; t < nt; ++t) {
+            texel_normal_[t] = mesh.regions[static_cast<std::size_t>(mesh.texels.region[t])].normal;
+        }
+        build_embree();
+    }
+
     template <class Fn>
     void for_texels(std::size_t patch, Fn&& fn) const {
         const mesh::Patch& p = m_->patches[patch];

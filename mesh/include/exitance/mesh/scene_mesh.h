@@ -2,6 +2,7 @@
 /// The meshed scene: surfaces -> planar regions -> patches (shooters) -> texels (receivers).
 /// DESIGN.md §2. Plain structs of arrays; no CGAL or OpenMesh type appears here.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -67,6 +68,21 @@ struct Occluders {
     std::vector<std::int32_t> region;    ///< per triangle
 };
 
+/// One planar face as it was triangulated: what re-meshing it needs. A two-sided face has
+/// two regions (front, then back) over the same triangles.
+struct Face {
+    int region = -1;                    ///< its front region; the back one is region + 1
+    bool two_sided = false;
+    glm::dvec3 origin{0.0}, u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0}, normal{0.0, 0.0, 1.0};
+    std::vector<std::array<glm::dvec2, 2>> boundary;  ///< its loops, in (origin, u, v)
+    glm::dvec2 lo{0.0}, cell{0.0};      ///< chart cell (i, j) is lo + [i, i+1] x [j, j+1] * cell
+    int nu = 0, nv = 0;
+    std::vector<std::array<glm::dvec2, 3>> triangles;  ///< the patches' triangles, in 2-D
+    std::vector<glm::dvec2> splits;     ///< boundary points a neighbour's vertices forced
+    std::vector<double> size_m;         ///< per cell: the longest patch edge wanted there
+    [[nodiscard]] glm::dvec3 to3(const glm::dvec2& q) const { return origin + q.x * u + q.y * v; }
+};
+
 struct MeshSettings {
     double texel_size_m = 0.05;
     double patch_size_m = 0.5;
@@ -76,6 +92,7 @@ struct MeshSettings {
 
 struct SceneMesh {
     std::vector<Region> regions;
+    std::vector<Face> faces;
     std::vector<Patch> patches;
     std::vector<Chart> charts;
     Texels texels;
@@ -106,6 +123,20 @@ struct Cell {
 /// Builds regions, CGAL-refined patches and texel charts for every surface of the case.
 /// Throws scene::InputError (pointing at the surface) for geometry it cannot mesh.
 SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings);
+
+/// Re-triangulates the faces whose wanted patch size changed: `patch_size_m[p]` is the
+/// longest edge wanted for the area of patch p (CGAL Delaunay refinement with that local
+/// bound, so sizes grade smoothly and no angle falls below about 20.7 degrees). Texels stay
+/// as they are (positions, areas, cells) and are regrouped into the new patches; neighbouring
+/// faces are re-meshed as needed to keep shared edges free of T-junctions. Returns, for each
+/// texel of the new order, its index before. `faces_changed` counts the re-meshed faces.
+std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch_size_m,
+                                  int* faces_changed = nullptr);
+
+/// Vertices of one face's patches that lie inside an edge of another face's patch on a
+/// shared boundary (T-junctions): 0 after build_scene_mesh and repatch, unless conforming
+/// did not settle (then a warning says so).
+std::size_t count_t_junctions(const SceneMesh& m);
 
 /// A planar face named as users name it ("desk", "room/floor"): all regions with that name.
 std::vector<int> find_regions(const SceneMesh& m, const std::string& name);

@@ -75,6 +75,11 @@ public:
     /// Takes the scene; unshot starts at the band's emission.
     virtual void upload(const mesh::SceneMesh& mesh, const mesh::VirtualReceivers& receivers,
                         const Band& band, const BackendOptions& options) = 0;
+    /// The mesh was regrouped into new patches (mesh::repatch): texel t is texel old_of[t]
+    /// of the mesh before, and `band` is in the new order. Irradiance and unshot carry over
+    /// texel by texel, so no energy is lost or counted twice.
+    virtual void repatch(const mesh::SceneMesh& mesh, const Band& band,
+                         const std::vector<std::int32_t>& old_of) = 0;
     virtual ShotTally shoot_point(const PointSource& source) = 0;
     /// The patch with the most unshot flux and that flux (lm); patch -1 when none has any.
     virtual std::pair<int, double> select_shooter() = 0;
