@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 
 #include <fmt/format.h>
 
@@ -109,6 +110,11 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     so.max_shots = p.c.solver.max_shots;
     so.backend.shooter_samples = p.c.solver.shooter_samples;
     so.backend.near_factor = p.c.solver.near_factor;
+    so.refine.enabled = p.c.solver.adaptive;
+    so.refine.cv = p.c.solver.refine_cv;
+    so.refine.start_size_m = p.c.solver.patch_size_m;
+    so.refine.min_size_m = std::min(p.c.solver.patch_size_m, 3.0 * p.c.solver.texel_size_m);
+    so.refine.max_size_m = 2.0 * p.c.solver.patch_size_m;
     std::unique_ptr<ProgressLine> bar;
     if (options.progress) bar = std::make_unique<ProgressLine>(so.converge);
     solver::Progress progress;

@@ -184,19 +184,20 @@ public:
         H_tex_ = float_texture(atlas_w_, atlas_h_, zeros.data());
         unshot_tex_ = float_texture(atlas_w_, atlas_h_, unshot.data());
         upload_patches(m);
+        upload_occluders(m);
         for (int k = 0; k < 2; ++k) make_item_buffer(k);
         reduce();
         check_gl("upload");
     }
 
-    /// The atlases hold texels by chart cell, so regrouping texels into new patches only
-    /// replaces the per-texel table, the patch ranges and the occluders.
+    /// The atlases hold texels by chart cell and the occluders stay (mesh::repatch keeps
+    /// them), so regrouping texels into new patches only replaces the per-texel table and the
+    /// patch ranges.
     void repatch(const mesh::SceneMesh& m, const solver::Band& /*band: per chart, unchanged*/,
                  const std::vector<std::int32_t>& /*old_of: the atlases need no permutation*/) override {
         m_ = &m;
-        const GLuint buffers[] = {texels_buf_, ranges_buf_, sums_buf_, vbo_, ids_vbo_};
+        const GLuint buffers[] = {texels_buf_, ranges_buf_, sums_buf_};
         glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
-        if (vao_) glDeleteVertexArrays(1, &vao_);
         upload_patches(m);
         reduce();
         check_gl("repatch");
@@ -275,7 +276,7 @@ public:
 
 private:
     /// What depends on how texels group into patches: the per-texel table (chart, patch,
-    /// centroid, area), the patch ranges, the per-patch sums and the occluder triangles.
+    /// centroid, area), the patch ranges and the per-patch sums.
     void upload_patches(const mesh::SceneMesh& m) {
         patches_ = m.patches.size();
         std::vector<GpuTexel> texels(texels_);
@@ -301,7 +302,10 @@ private:
         ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
         sums_buf_ = buffer(nullptr, std::max<std::size_t>(patches_, 1) * 4 * sizeof(float));
 
-        // Occluders: non-indexed triangles with their region id per vertex.
+    }
+
+    /// The occluder triangles, non-indexed, with their region id per vertex.
+    void upload_occluders(const mesh::SceneMesh& m) {
         const mesh::Occluders& occ = m.occluders;
         std::vector<float> verts;
         std::vector<std::uint32_t> ids;

@@ -639,6 +639,15 @@ void warn_coplanar_overlaps(SceneMesh& m, double tol) {
     }
 }
 
+/// Texel t's face and its cell in the face's (front) chart: the back side has i and j swapped.
+std::pair<std::size_t, std::size_t> face_cell(const SceneMesh& m, std::size_t t) {
+    const Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+    const Face& f = m.faces[static_cast<std::size_t>(r.face)];
+    const int i = r.back ? m.texels.j[t] : m.texels.i[t];
+    const int j = r.back ? m.texels.i[t] : m.texels.j[t];
+    return {static_cast<std::size_t>(r.face), std::size_t(j) * std::size_t(f.nu) + std::size_t(i)};
+}
+
 }  // namespace
 
 SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
@@ -743,6 +752,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
             r.material = in.material;
             r.bc = in.bc;
             r.area_m2 = area;
+            r.face = static_cast<int>(k);
             // The back side mirrors the frame: swapping u and v flips u x v.
             r.origin = face.to3(face.lo);
             r.u = side == 0 ? face.u : face.v;
@@ -777,35 +787,36 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
     return m;
 }
 
-std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch_size_m,
-                                  int* faces_changed) {
-    // Wanted size per cell of each face: the smallest any side's patch there asks for.
-    std::vector<std::vector<double>> wanted(m.faces.size());
-    std::vector<int> face_of(m.regions.size(), -1);
-    for (std::size_t k = 0; k < m.faces.size(); ++k) {
-        const Face& f = m.faces[k];
-        wanted[k].assign(f.size_m.size(), std::numeric_limits<double>::infinity());
-        face_of[static_cast<std::size_t>(f.region)] = static_cast<int>(k);
-        if (f.two_sided) face_of[static_cast<std::size_t>(f.region) + 1] = static_cast<int>(k);
+double size_field_at(const SceneMesh& m, int patch) {
+    const Patch& p = m.patches[static_cast<std::size_t>(patch)];
+    double h = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < p.texel_count; ++k) {
+        const auto [f, cell] = face_cell(m, static_cast<std::size_t>(p.first_texel + k));
+        h = std::min(h, m.faces[f].size_m[cell]);
     }
-    const auto cell_of = [&](std::size_t t, const Face& f) {
-        const bool back = m.regions[static_cast<std::size_t>(m.texels.region[t])].back;
-        const int i = back ? m.texels.j[t] : m.texels.i[t];
-        const int j = back ? m.texels.i[t] : m.texels.j[t];
-        return j * f.nu + i;
-    };
+    return h;
+}
+
+std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch_scale,
+                                  double min_size_m, double max_size_m, int* faces_changed) {
+    // Scale per cell of each face: the smallest any side's patch there asks for.
+    std::vector<std::vector<double>> scale(m.faces.size());
+    for (std::size_t k = 0; k < m.faces.size(); ++k) {
+        scale[k].assign(m.faces[k].size_m.size(), std::numeric_limits<double>::infinity());
+    }
     for (std::size_t t = 0; t < m.texels.size(); ++t) {
-        const auto k = static_cast<std::size_t>(face_of[static_cast<std::size_t>(m.texels.region[t])]);
-        double& w = wanted[k][static_cast<std::size_t>(cell_of(t, m.faces[k]))];
-        w = std::min(w, patch_size_m[static_cast<std::size_t>(m.texels.patch[t])]);
+        const auto [k, cell] = face_cell(m, t);
+        double& w = scale[k][cell];
+        w = std::min(w, patch_scale[static_cast<std::size_t>(m.texels.patch[t])]);
     }
     std::vector<char> dirty(m.faces.size(), 0);
     int changed = 0;
     for (std::size_t k = 0; k < m.faces.size(); ++k) {
         Face& f = m.faces[k];
         for (std::size_t id = 0; id < f.size_m.size(); ++id) {
-            const double w = wanted[k][id];
-            if (!std::isfinite(w) || std::abs(w - f.size_m[id]) <= 1e-12 * f.size_m[id]) continue;
+            if (!std::isfinite(scale[k][id]) || scale[k][id] == 1.0) continue;
+            const double w = std::clamp(f.size_m[id] * scale[k][id], min_size_m, max_size_m);
+            if (std::abs(w - f.size_m[id]) <= 1e-12 * f.size_m[id]) continue;
             f.size_m[id] = w;
             dirty[k] = 1;
         }
@@ -826,12 +837,16 @@ std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch
     }
     std::vector<std::vector<TexelRecord>> records(m.regions.size());
     for (std::size_t t = 0; t < m.texels.size(); ++t) {
-        const auto r = static_cast<std::size_t>(m.texels.region[t]);
-        const Face& f = m.faces[static_cast<std::size_t>(face_of[r])];
-        records[r].push_back({cell_of(t, f), m.texels.area_m2[t], m.texels.cell_fraction[t],
-                              m.texels.position[t], static_cast<int>(t)});
+        records[static_cast<std::size_t>(m.texels.region[t])].push_back(
+            {static_cast<int>(face_cell(m, t).second), m.texels.area_m2[t],
+             m.texels.cell_fraction[t], m.texels.position[t], static_cast<int>(t)});
     }
-    return assemble(m, records);
+    // Visibility needs the surfaces, not the patches: the occluders stay the starting
+    // triangulation, so refinement does not make every visibility query dearer.
+    Occluders occluders = std::move(m.occluders);
+    old_of = assemble(m, records);
+    m.occluders = std::move(occluders);
+    return old_of;
 }
 
 std::size_t count_t_junctions(const SceneMesh& m) {

@@ -115,26 +115,36 @@ private:
     const SizeField* field_;
 };
 
-/// Divides each boundary segment into 2^k equal parts, k the least with parts no longer than
-/// half the smallest size wanted along it, then at the given split points lying on it
-/// (within `tol`). Power-of-two counts nest: two faces sharing an edge at different sizes
-/// get the finer one's points as a superset of the coarser one's, so forcing one's vertices
-/// into the other adds nothing too close to a vertex it has.
+/// Bisects [a + s0 d, a + s1 d] while a part is longer than half the smallest size wanted
+/// along it, appending the interior split parameters in order.
+void bisect(const glm::dvec2& a, const glm::dvec2& d, double s0, double s1, double len,
+            const SizeField& size, int depth, std::vector<double>& at) {
+    constexpr int kSamples = 8;
+    double h = std::numeric_limits<double>::max();
+    for (int k = 0; k <= kSamples; ++k) h = std::min(h, size(a + d * (s0 + (s1 - s0) * k / kSamples)));
+    if (depth >= 20 || (s1 - s0) * len <= 0.5 * h) return;
+    const double mid = 0.5 * (s0 + s1);
+    bisect(a, d, s0, mid, len, size, depth + 1, at);
+    at.push_back(mid);
+    bisect(a, d, mid, s1, len, size, depth + 1, at);
+}
+
+/// Splits each boundary segment by dyadic bisection where it is longer than half the local
+/// size wanted, then at the given split points lying on it (within `tol`). Dyadic points
+/// nest: two faces sharing an edge at different sizes get the finer one's points as a
+/// superset of the coarser one's, so forcing one's vertices into the other adds nothing too
+/// close to a vertex it has.
 std::vector<Segment2> split_boundary(const std::vector<Segment2>& boundary,
                                      const std::vector<glm::dvec2>& splits, const SizeField& size,
                                      double tol) {
-    constexpr int kSamples = 64;
     std::vector<Segment2> out;
     std::vector<double> at;
     for (const auto& [a, b] : boundary) {
         const glm::dvec2 d = b - a;
         const double len = glm::length(d);
         if (len <= tol) continue;
-        double h = std::numeric_limits<double>::max();
-        for (int k = 0; k <= kSamples; ++k) h = std::min(h, size(a + d * (double(k) / kSamples)));
-        const int pieces = 1 << std::clamp(int(std::ceil(std::log2(2.0 * len / h - 1e-9))), 0, 20);
         at.clear();
-        for (int k = 1; k < pieces; ++k) at.push_back(double(k) / pieces);
+        bisect(a, d, 0.0, 1.0, len, size, 0, at);
         for (const glm::dvec2& p : splits) {
             const double s = glm::dot(p - a, d) / (len * len);
             if (s <= 0.0 || s >= 1.0) continue;

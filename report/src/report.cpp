@@ -74,7 +74,12 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                  {"texel_size_m", c.solver.texel_size_m},
                  {"patch_size_m", c.solver.patch_size_m},
                  {"area_m2", m.total_area_m2},
-                 {"patch_density_cv_p95", s.patch_density_cv_p95}};
+                 {"patch_density_cv_p95", s.patch_density_cv_p95},
+                 {"adaptive", c.solver.adaptive},
+                 {"refine_cv", c.solver.refine_cv},
+                 {"patches_before_refinement", s.patches_start},
+                 {"refine_rounds", s.refine_rounds},
+                 {"refine_s", s.refine_s}};
     j["solve"] = {{"shots", s.shots},
                   {"converged", s.converged},
                   {"unshot_fraction", s.unshot_fraction},

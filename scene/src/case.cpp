@@ -18,6 +18,7 @@ SolverSettings preset(Quality q) {
             s.converge = 1e-2;
             s.shooter_samples = 1;
             s.item_buffer_px = 256;
+            s.refine_cv = 0.3;
             break;
         case Quality::normal:
             s.texel_size_m = 0.05;
@@ -25,6 +26,7 @@ SolverSettings preset(Quality q) {
             s.converge = 1e-3;
             s.shooter_samples = 4;
             s.item_buffer_px = 512;
+            s.refine_cv = 0.15;
             break;
         case Quality::high:
             s.texel_size_m = 0.025;
@@ -32,6 +34,7 @@ SolverSettings preset(Quality q) {
             s.converge = 1e-4;
             s.shooter_samples = 16;
             s.item_buffer_px = 1024;
+            s.refine_cv = 0.1;
             break;
     }
     return s;

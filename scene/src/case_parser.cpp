@@ -496,14 +496,14 @@ private:
         std::optional<bool> adaptive;
         std::optional<std::int64_t> max_shots;
         std::optional<int> shooter_samples;
-        std::optional<double> near_factor;
+        std::optional<double> near_factor, refine_cv;
         std::optional<int> item_buffer_px;
         const toml::node* texel_node = nullptr;
         const toml::node* patch_node = nullptr;
         r_.for_each(
             t, s,
             {"backend", "quality", "texel_size_m", "patch_size_m", "adaptive", "converge",
-             "max_shots", "shooter_samples", "near_factor", "item_buffer_px"},
+             "max_shots", "shooter_samples", "near_factor", "item_buffer_px", "refine_cv"},
             [&](const toml::key& key, const toml::node& v) {
                 const std::string_view k = key.str();
                 if (k == "backend") {
@@ -525,6 +525,8 @@ private:
                     max_shots = r_.integer(v, s, k, 1, std::numeric_limits<std::int64_t>::max());
                 } else if (k == "near_factor") {
                     near_factor = r_.number(v, s, k, kPositive);
+                } else if (k == "refine_cv") {
+                    refine_cv = r_.number(v, s, k, kPositive);
                 } else if (k == "item_buffer_px") {
                     item_buffer_px = static_cast<int>(r_.integer(v, s, k, 16, 8192));
                 } else {
@@ -542,6 +544,7 @@ private:
         out.shooter_samples = shooter_samples.value_or(out.shooter_samples);
         out.near_factor = near_factor.value_or(out.near_factor);
         out.item_buffer_px = item_buffer_px.value_or(out.item_buffer_px);
+        out.refine_cv = refine_cv.value_or(out.refine_cv);
         out.loc = r_.loc(t);
         if (out.texel_size_m > out.patch_size_m) {
             const auto origin = [&](bool given) {

@@ -96,8 +96,10 @@ public:
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = 1e-7 * diameter_;
         set_patches(mesh, band);
+        build_embree();
     }
 
+    /// The occluders stay (mesh::repatch keeps them): no new Embree scene.
     void repatch(const mesh::SceneMesh& mesh, const Band& band,
                  const std::vector<std::int32_t>& old_of) override {
         const auto permute = [&](std::vector<double>& x) {
@@ -241,7 +243,6 @@ private:
         for (std::size_t t = 0; t < nt; ++t) {
             texel_normal_[t] = mesh.regions[static_cast<std::size_t>(mesh.texels.region[t])].normal;
         }
-        build_embree();
     }
 
     template <class Fn>

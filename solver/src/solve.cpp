@@ -6,6 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 namespace exitance::solver {
 namespace {
@@ -28,7 +31,60 @@ Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan&
     return band;
 }
 
+/// Refinement rounds at one checkpoint: split patches above the CV threshold (to half their
+/// size, down to min_size_m), and in the first round coarsen patches at or above the starting
+/// size whose CV is below a quarter of it (to twice their size, up to max_size_m), until no
+/// face changes. Returns, per texel of the new order, its index before (empty: no change).
+std::vector<std::int32_t> refine(mesh::SceneMesh& m, std::vector<double>& H,
+                                 const RefineOptions& o, bool coarsen, int& rounds) {
+    std::vector<std::int32_t> total;
+    for (int round = 0; round < o.max_rounds; ++round) {
+        std::vector<double> scale(m.patches.size(), 1.0);
+        for (std::size_t p = 0; p < m.patches.size(); ++p) {
+            const double cv = patch_cv(m, H, p);
+            const double h = mesh::size_field_at(m, static_cast<int>(p));
+            if (cv > o.cv && h > o.min_size_m) {
+                scale[p] = 0.5;
+            } else if (coarsen && round == 0 && cv < 0.25 * o.cv && h >= o.start_size_m &&
+                       h < o.max_size_m) {
+                scale[p] = 2.0;
+            }
+        }
+        int changed = 0;
+        const std::vector<std::int32_t> old = mesh::repatch(m, scale, o.min_size_m, o.max_size_m, &changed);
+        if (changed == 0) break;
+        ++rounds;
+        std::vector<double> h2(old.size());
+        for (std::size_t t = 0; t < old.size(); ++t) h2[t] = H[static_cast<std::size_t>(old[t])];
+        H.swap(h2);
+        if (total.empty()) {
+            total = old;
+        } else {
+            std::vector<std::int32_t> composed(old.size());
+            for (std::size_t t = 0; t < old.size(); ++t) {
+                composed[t] = total[static_cast<std::size_t>(old[t])];
+            }
+            total.swap(composed);
+        }
+    }
+    return total;
+}
+
 }  // namespace
+
+double patch_cv(const mesh::SceneMesh& m, const std::vector<double>& texel_H, std::size_t p) {
+    const mesh::Patch& pa = m.patches[p];
+    CompensatedSum ha, h2a;
+    for (int k = 0; k < pa.texel_count; ++k) {
+        const std::size_t t = static_cast<std::size_t>(pa.first_texel + k);
+        const double a = m.texels.area_m2[t], h = texel_H[t];
+        ha.add(h * a);
+        h2a.add(h * h * a);
+    }
+    const double mean = ha.value() / pa.area_m2;
+    const double var = std::max(0.0, h2a.value() / pa.area_m2 - mean * mean);
+    return mean > 0.0 ? std::sqrt(var) / mean : 0.0;
+}
 
 void CompensatedSum::add(double x) {
     const double t = sum_ + x;
@@ -46,11 +102,12 @@ double Energy::balance_error() const {
     return std::abs(emitted_lm - absorbed_lm - escaped_lm - unshot_lm) / emitted_lm;
 }
 
-Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
+Solution solve(const scene::Case& c, mesh::SceneMesh& m,
                const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
                ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
     Solution s;
-    const Band band = make_band(c, m, plan);
+    s.patches_start = m.patches.size();
+    Band band = make_band(c, m, plan);
     const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
     BackendOptions bo = options.backend;
     bo.shadows = plan.shadows.on;
@@ -76,11 +133,35 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
     }
     s.direct_s = seconds_since(t0);
 
+    // Refinement checkpoints: after the direct light (the luminaires, or the first shot of
+    // every self-luminous patch), and after a first solve to ten times the target.
+    const RefineOptions& ro = options.refine;
+    long long emitters = 0;
+    for (const mesh::Patch& p : m.patches) {
+        emitters += band.emission[static_cast<std::size_t>(p.first_texel)] > 0.0 ? 1 : 0;
+    }
+    int checkpoints_done = 0;
+    const auto checkpoint = [&](bool coarsen) {
+        const auto tr = std::chrono::steady_clock::now();
+        std::vector<double> H, vH;
+        backend.read_irradiance(H, vH);
+        const std::vector<std::int32_t> old = refine(m, H, ro, coarsen, s.refine_rounds);
+        if (!old.empty()) {
+            band = make_band(c, m, plan);
+            backend.repatch(m, band, old);
+        }
+        ++checkpoints_done;
+        s.refine_s += seconds_since(tr);
+    };
+
     t0 = std::chrono::steady_clock::now();
     const double total = emitted.value();
     const double target = options.converge * total;
+    if (ro.enabled && s.shots > 0) checkpoint(true);
     double unshot = backend.unshot_lm();
     while (unshot > target && s.shots < options.max_shots) {
+        if (ro.enabled && checkpoints_done == 0 && s.shots >= emitters) checkpoint(true);
+        if (ro.enabled && checkpoints_done == 1 && unshot <= 10.0 * target) checkpoint(false);
         const auto [patch, flux] = backend.select_shooter();
         if (patch < 0 || flux <= 0.0) break;
         tally(backend.shoot_patch(patch));
@@ -109,23 +190,20 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
     cvs.reserve(m.patches.size());
     for (std::size_t p = 0; p < m.patches.size(); ++p) {
         const mesh::Patch& pa = m.patches[p];
-        CompensatedSum ha, ba, aa, h2a;
+        CompensatedSum ha, ba, aa;
         for (int k = 0; k < pa.texel_count; ++k) {
             const std::size_t t = static_cast<std::size_t>(pa.first_texel + k);
             const double a = m.texels.area_m2[t], h = s.texel_H[t];
             ha.add(h * a);
             ba.add(s.texel_B[t] * a);
             aa.add((1.0 - band.rho[t]) * h * a);
-            h2a.add(h * h * a);
         }
         PatchResult& r = s.patches[p];
         r.incident_lm = ha.value();
         r.absorbed_lm = aa.value();
         r.illuminance_lux = ha.value() / pa.area_m2;
         r.exitance_lm_m2 = ba.value() / pa.area_m2;
-        const double var = std::max(0.0, h2a.value() / pa.area_m2 -
-                                             r.illuminance_lux * r.illuminance_lux);
-        r.cv = r.illuminance_lux > 0.0 ? std::sqrt(var) / r.illuminance_lux : 0.0;
+        r.cv = patch_cv(m, s.texel_H, p);
         cvs.push_back(r.cv);
     }
     if (!cvs.empty()) {
@@ -152,6 +230,16 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
     s.sensor_lux.assign(virtual_H.begin() + receivers.sensor_first, virtual_H.end());
     s.gather_s = seconds_since(t0);
     return s;
+}
+
+Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
+               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
+               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
+    if (options.refine.enabled) {
+        throw std::logic_error("solve: refinement needs a mesh it may change");
+    }
+    // Without refinement nothing writes to the mesh.
+    return solve(c, const_cast<mesh::SceneMesh&>(m), grids, plan, backend, options, progress);
 }
 
 double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name) {

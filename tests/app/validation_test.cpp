@@ -184,13 +184,14 @@ TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
     const std::vector<scene::Override> draft = {{"solver.quality", "\"draft\""}};
     const CaseRun cpu = solve_case("office/office.toml", "cpu", draft);
     const CaseRun gl = solve_case("office/office.toml", "gl", draft);
+    // Both refine their own patches from their own solution, so texels may come in another
+    // order: the means are over the same texels all the same.
     ASSERT_EQ(cpu.s.texel_H.size(), gl.s.texel_H.size());
     double ha_cpu = 0, ha_gl = 0, area = 0;
     for (std::size_t t = 0; t < cpu.s.texel_H.size(); ++t) {
-        const double a = cpu.p.mesh.texels.area_m2[t];
-        ha_cpu += cpu.s.texel_H[t] * a;
-        ha_gl += gl.s.texel_H[t] * a;
-        area += a;
+        ha_cpu += cpu.s.texel_H[t] * cpu.p.mesh.texels.area_m2[t];
+        ha_gl += gl.s.texel_H[t] * gl.p.mesh.texels.area_m2[t];
+        area += cpu.p.mesh.texels.area_m2[t];
     }
     EXPECT_NEAR(ha_gl / area, ha_cpu / area, 0.01 * ha_cpu / area);
     const solver::GridResult& gc = cpu.s.grids[0];

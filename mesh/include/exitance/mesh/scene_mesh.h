@@ -27,6 +27,7 @@ struct Region {
     double area_m2 = 0.0;      ///< exact polygon area (holes removed)
     int first_patch = 0, patch_count = 0;
     int chart = -1;            ///< index into SceneMesh::charts
+    int face = -1;             ///< index into SceneMesh::faces (its triangulation)
 };
 
 /// A shooting patch: one triangle of a region's refined triangulation.
@@ -124,14 +125,22 @@ struct Cell {
 /// Throws scene::InputError (pointing at the surface) for geometry it cannot mesh.
 SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings);
 
-/// Re-triangulates the faces whose wanted patch size changed: `patch_size_m[p]` is the
-/// longest edge wanted for the area of patch p (CGAL Delaunay refinement with that local
-/// bound, so sizes grade smoothly and no angle falls below about 20.7 degrees). Texels stay
-/// as they are (positions, areas, cells) and are regrouped into the new patches; neighbouring
-/// faces are re-meshed as needed to keep shared edges free of T-junctions. Returns, for each
-/// texel of the new order, its index before. `faces_changed` counts the re-meshed faces.
-std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch_size_m,
+/// Re-triangulates the faces whose wanted patch size changes: the size field (the longest
+/// patch edge wanted, per chart cell) is multiplied by `patch_scale[p]` over the cells of
+/// patch p (1 keeps it; where two patches share a cell the smaller factor wins), clamped to
+/// [min_size_m, max_size_m]. CGAL Delaunay refinement with that local bound grades sizes
+/// smoothly and keeps every angle above about 20.7 degrees. Texels stay as they are
+/// (positions, areas, cells) and are regrouped into the new patches; neighbouring faces
+/// are re-meshed as needed to keep shared edges free of T-junctions. Returns, for each texel
+/// of the new order, its index before. `faces_changed` counts the re-meshed faces. The
+/// occluders stay those of build_scene_mesh (the same surfaces).
+std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch_scale,
+                                  double min_size_m, double max_size_m,
                                   int* faces_changed = nullptr);
+
+/// The longest patch edge the size field currently asks for where patch p lies (the
+/// smallest value over its texels' cells).
+double size_field_at(const SceneMesh& m, int patch);
 
 /// Vertices of one face's patches that lie inside an edge of another face's patch on a
 /// shared boundary (T-junctions): 0 after build_scene_mesh and repatch, unless conforming

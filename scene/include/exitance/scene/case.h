@@ -28,6 +28,7 @@ struct SolverSettings {
     double texel_size_m = 0.05;     ///< receiving element size
     double patch_size_m = 0.5;      ///< longest shooting patch edge
     bool adaptive = true;           ///< refine patches toward constant energy density
+    double refine_cv = 0.15;        ///< split patches whose illuminance CV exceeds this (extension)
     double converge = 1e-3;         ///< stop when unshot <= converge * emitted
     std::int64_t max_shots = 200000;
     int shooter_samples = 4;        ///< visibility rays from a receiver to a shooting patch (extension)

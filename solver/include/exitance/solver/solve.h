@@ -50,25 +50,50 @@ struct Solution {
     bool converged = false;
     double unshot_fraction = 0.0;       ///< unshot / emitted at the end
     double patch_density_cv_p95 = 0.0;
+    std::size_t patches_start = 0;      ///< patch count before refinement
+    int refine_rounds = 0;              ///< rounds that changed the mesh
+    double refine_s = 0.0;              ///< wall time spent re-meshing
     StageTimes stage;
     double direct_s = 0.0;              ///< wall time of the luminaire shots
     double solve_s = 0.0;               ///< wall time of the patch shots
     double gather_s = 0.0;              ///< reading back and reducing the results
 };
 
+/// Solution-driven patch refinement (DESIGN.md §5).
+struct RefineOptions {
+    bool enabled = false;
+    double cv = 0.15;          ///< split a patch whose illuminance CV over its texels exceeds this
+    double min_size_m = 0.15;  ///< no patch edge below this (a few texels)
+    double start_size_m = 0.5; ///< the starting patch edge: coarsening starts from here
+    double max_size_m = 1.0;   ///< coarsening stops here
+    int max_rounds = 8;        ///< split rounds per checkpoint
+};
+
 struct SolveOptions {
     double converge = 1e-3;
     long long max_shots = 200000;
     BackendOptions backend;
+    RefineOptions refine;
 };
 
 /// Called now and then during shooting: shots so far, unshot / emitted. Return false to stop.
 using Progress = std::function<bool(long long shots, double unshot_fraction)>;
 
 /// Runs the whole visible-band solve: luminaires first, then the patch with the most unshot
-/// flux until unshot <= converge * emitted or max_shots.
-Solution solve(const scene::Case& c, const mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
+/// flux until unshot <= converge * emitted or max_shots. With options.refine.enabled the
+/// patches of `m` are refined from the solution (after the direct light, and again once
+/// unshot falls to ten times the target) and `m` holds the refined mesh afterwards.
+Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
                const EffectPlan& plan, ShootingBackend& backend, const SolveOptions& options,
+               const Progress& progress = {});
+
+/// Coefficient of variation (area-weighted) of the irradiance H over patch p's texels.
+double patch_cv(const mesh::SceneMesh& m, const std::vector<double>& texel_H, std::size_t p);
+
+/// The same on a mesh that stays as it is: options.refine.enabled must be false.
+Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
+               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
+               ShootingBackend& backend, const SolveOptions& options,
                const Progress& progress = {});
 
 /// Area-weighted mean illuminance over all regions named `name` (or under it: "room").

@@ -1,0 +1,138 @@
+// Solution-driven patch refinement (issue 4) on every backend: unshot flux handed to the
+// new patches exactly, energy balance unchanged, the density criterion met, and the answer
+// the same as the uniform mesh's.
+
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "exitance/gpu/gl_backend.h"
+#include "exitance/solver/solve.h"
+#include "../support/scene_builders.h"
+
+namespace exitance {
+namespace {
+
+using glm::dvec3;
+
+/// A grey room with a desk under a lamp: a hard shadow on the floor, scallops on the walls.
+scene::Case desk_room() {
+    scene::Case c = testing::grey_case(0.5);
+    c.surfaces.push_back(testing::box("room", dvec3(0), dvec3(4, 3, 2.5)));
+    c.surfaces.push_back(testing::rectangle("desk", {1.2, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
+    c.luminaires.push_back(testing::lamp({2.2, 1.4, 2.2}, 3000));
+    return c;
+}
+
+solver::RefineOptions refinement(double cv) {
+    solver::RefineOptions r;
+    r.enabled = true;
+    r.cv = cv;
+    r.start_size_m = 1.0;
+    r.min_size_m = 0.3;
+    r.max_size_m = 2.0;
+    return r;
+}
+
+class Refinement : public ::testing::TestWithParam<std::string> {
+protected:
+    void SetUp() override {
+        if (GetParam() == "gl") {
+            try {
+                gpu::probe_gl();
+            } catch (const gpu::GlError& e) {
+                GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
+            }
+        }
+    }
+    std::unique_ptr<solver::ShootingBackend> backend() const {
+        gpu::GlOptions go;
+        go.item_buffer_size = 256;  // the draft preset's: a quarter of the raster work
+        return GetParam() == "gl" ? gpu::make_gl_backend(go) : solver::make_cpu_backend();
+    }
+    /// Float on the GPU: the unshot sum is a float reduction.
+    [[nodiscard]] double rounding() const { return GetParam() == "gl" ? 1e-5 : 1e-12; }
+};
+
+TEST_P(Refinement, RepatchHandsEveryTexelsUnshotFluxToTheNewPatches) {
+    const scene::Case c = desk_room();
+    mesh::SceneMesh m = mesh::build_scene_mesh(c, testing::settings(0.1, 1.0));
+    const solver::EffectPlan plan = solver::plan_effects(c, m);
+    solver::Band band;
+    band.rho.assign(m.texels.size(), 0.5);
+    band.emission.assign(m.texels.size(), 0.0);
+    auto b = backend();
+    b->upload(m, {}, band, {});
+    const scene::Luminaire& l = c.luminaires[0];
+    b->shoot_point({l.position, l.flux_lm});
+    const double before = b->unshot_lm();
+    std::vector<double> H_before, v;
+    b->read_irradiance(H_before, v);
+
+    std::vector<double> scale(m.patches.size(), 0.5);  // split everything once
+    const std::vector<std::int32_t> old = mesh::repatch(m, scale, 0.3, 2.0);
+    b->repatch(m, band, old);
+    ASSERT_GT(before, 0.0);
+    EXPECT_NEAR(b->unshot_lm(), before, rounding() * before);
+    std::vector<double> H_after;
+    b->read_irradiance(H_after, v);
+    for (std::size_t t = 0; t < old.size(); ++t) {
+        ASSERT_EQ(H_after[t], H_before[static_cast<std::size_t>(old[t])]) << t;
+    }
+    // The largest-unshot patch is one of the new ones, and its flux is its texels' sum.
+    const auto [patch, flux] = b->select_shooter();
+    ASSERT_GE(patch, 0);
+    const mesh::Patch& p = m.patches[static_cast<std::size_t>(patch)];
+    double own = 0;
+    for (int k = 0; k < p.texel_count; ++k) {
+        const auto t = static_cast<std::size_t>(p.first_texel + k);
+        own += 0.5 * H_after[t] * m.texels.area_m2[t];
+    }
+    EXPECT_NEAR(flux, own, 1e-5 * own);
+    (void)plan;
+}
+
+TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
+    const scene::Case c = desk_room();
+    const mesh::SceneMesh start = mesh::build_scene_mesh(c, testing::settings(0.1, 1.0));
+    const solver::EffectPlan plan = solver::plan_effects(c, start);
+    const std::vector<mesh::GridPoints> grids;
+    // Converged loosely to keep CI short (llvmpipe takes ~16 ms a shot here); the office at
+    // 1e-3 is in docs/ACCURACY.md.
+    solver::SolveOptions so;
+    so.converge = GetParam() == "gl" ? 5e-2 : 1e-2;
+
+    mesh::SceneMesh uniform_mesh = start;
+    const solver::Solution uniform = solver::solve(c, uniform_mesh, grids, plan, *backend(), so);
+    so.refine = refinement(0.15);
+    mesh::SceneMesh refined_mesh = start;
+    const solver::Solution refined = solver::solve(c, refined_mesh, grids, plan, *backend(), so);
+
+    std::printf("%s: patches %zu -> %zu in %d rounds, cv p95 %.3f -> %.3f, balance %.1e\n",
+                GetParam().c_str(), start.patches.size(), refined_mesh.patches.size(),
+                refined.refine_rounds, uniform.patch_density_cv_p95,
+                refined.patch_density_cv_p95, refined.energy.balance_error());
+    EXPECT_GT(refined.refine_rounds, 0);
+    EXPECT_EQ(refined.patches_start, start.patches.size());
+    EXPECT_LE(refined.patch_density_cv_p95, 0.15);
+    EXPECT_LT(refined.patch_density_cv_p95, 0.5 * uniform.patch_density_cv_p95);
+    // The accounting identity is untouched by regrouping texels.
+    EXPECT_LT(refined.energy.balance_error(), GetParam() == "gl" ? 1e-4 : 1e-6);
+    ASSERT_TRUE(refined.converged);
+    // Same physics: the direct part is per texel either way; what moves is how reflected
+    // light is shot. Surface means agree within 1 %, plus the unshot remainder (up to
+    // `converge` of the emitted flux, not yet reflected, in different places in the two).
+    for (const char* name : {"room/floor", "room/ceiling", "room/x+", "desk"}) {
+        const double u = solver::surface_mean_lux(uniform_mesh, uniform, name);
+        const double r = solver::surface_mean_lux(refined_mesh, refined, name);
+        EXPECT_NEAR(r, u, (0.01 + so.converge) * u) << name;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Refinement, ::testing::Values("cpu", "gl"),
+                         [](const auto& param_info) { return param_info.param; });
+
+}  // namespace
+}  // namespace exitance
