@@ -92,14 +92,15 @@ int cmd_check(const CommonArgs& a) {
     for (scene::Quality q : {scene::Quality::draft, scene::Quality::normal, scene::Quality::high}) {
         const scene::SolverSettings ps = scene::preset(q);
         std::printf("  preset %-7s texel_size_m %-6g patch_size_m %-5g converge %-7g "
-                    "shooter_samples %d\n",
+                    "shooter_samples %-2d refine_cv %g\n",
                     scene::to_string(q), ps.texel_size_m, ps.patch_size_m, ps.converge,
-                    ps.shooter_samples);
+                    ps.shooter_samples, ps.refine_cv);
     }
     std::printf("  in use         texel_size_m %-6g patch_size_m %-5g converge %-7g "
-                "shooter_samples %d max_shots %lld backend %s\n",
-                s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples,
-                static_cast<long long>(s.max_shots), s.backend.c_str());
+                "shooter_samples %-2d refine_cv %g adaptive %s max_shots %lld backend %s\n",
+                s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples, s.refine_cv,
+                s.adaptive ? "true" : "false", static_cast<long long>(s.max_shots),
+                s.backend.c_str());
     auto effect = [](const char* n, const solver::EffectDecision& d) {
         std::printf("  %-16s %-4s %s\n", n, d.on ? "on" : "off", d.why.c_str());
     };

@@ -290,6 +290,21 @@ dvec2 to2(const Face& f, const dvec3& p) {
     return {glm::dot(p - f.origin, f.u), glm::dot(p - f.origin, f.v)};
 }
 
+/// Area (and first moment) of triangle `tri` inside chart cell (i, j) of face f.
+double cell_overlap(const Face& f, const std::array<dvec2, 3>& tri, int i, int j, dvec2& moment,
+                    std::vector<dvec2>& poly, std::vector<dvec2>& scratch) {
+    poly.assign(tri.begin(), tri.end());
+    const double x0 = f.lo.x + i * f.cell.x, y0 = f.lo.y + j * f.cell.y;
+    clip(poly, 0, x0, 1.0, scratch);
+    if (poly.size() >= 3) clip(poly, 0, x0 + f.cell.x, -1.0, scratch);
+    if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
+    if (poly.size() >= 3) clip(poly, 1, y0 + f.cell.y, -1.0, scratch);
+    if (poly.size() < 3) return 0.0;
+    double a;
+    polygon_moments(poly, a, moment);
+    return a;
+}
+
 /// The face's triangles clipped against its chart cells: per cell the covered area, its
 /// first moment, and the triangle covering the most of it (-1: none).
 struct Cover {
@@ -314,16 +329,8 @@ Cover cover_cells(const Face& f) {
         const int j1 = std::clamp(int(std::floor(thi.y / f.cell.y)), 0, f.nv - 1);
         for (int j = j0; j <= j1; ++j) {
             for (int i = i0; i <= i1; ++i) {
-                poly.assign(tri.begin(), tri.end());
-                const double x0 = f.lo.x + i * f.cell.x, y0 = f.lo.y + j * f.cell.y;
-                clip(poly, 0, x0, 1.0, scratch);
-                if (poly.size() >= 3) clip(poly, 0, x0 + f.cell.x, -1.0, scratch);
-                if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
-                if (poly.size() >= 3) clip(poly, 1, y0 + f.cell.y, -1.0, scratch);
-                if (poly.size() < 3) continue;
-                double a;
                 dvec2 mom;
-                polygon_moments(poly, a, mom);
+                const double a = cell_overlap(f, tri, i, j, mom, poly, scratch);
                 if (a <= 0.0) continue;
                 const std::size_t id = std::size_t(j) * std::size_t(f.nu) + std::size_t(i);
                 c.area[id] += a;
@@ -489,16 +496,8 @@ void steal_texels(const Face& f, std::vector<std::vector<const TexelRecord*>>& o
                 const int id = j * f.nu + i;
                 const int o = owner_of[std::size_t(id)];
                 if (o < 0 || owned[std::size_t(o)].size() < 2) continue;
-                poly.assign(tri.begin(), tri.end());
-                const double x0 = f.lo.x + i * f.cell.x, y0 = f.lo.y + j * f.cell.y;
-                clip(poly, 0, x0, 1.0, scratch);
-                if (poly.size() >= 3) clip(poly, 0, x0 + f.cell.x, -1.0, scratch);
-                if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
-                if (poly.size() >= 3) clip(poly, 1, y0 + f.cell.y, -1.0, scratch);
-                if (poly.size() < 3) continue;
-                double a;
                 dvec2 mom;
-                polygon_moments(poly, a, mom);
+                const double a = cell_overlap(f, tri, i, j, mom, poly, scratch);
                 if (a > best) {
                     best = a;
                     cell = id;

@@ -1,0 +1,133 @@
+// The effect planner (DESIGN.md §8): one test per decision, each override, and the check that
+// skipping shadows in a convex room changes nothing.
+
+#include <chrono>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "exitance/solver/plan.h"
+#include "exitance/solver/solve.h"
+#include "../support/scene_builders.h"
+
+namespace exitance::solver {
+namespace {
+
+using glm::dvec3;
+using testing::settings;
+
+scene::Case empty_room(double rho) {
+    scene::Case c = testing::grey_case(rho);
+    c.surfaces.push_back(testing::box("room", dvec3(0), dvec3(4, 3, 2.5)));
+    return c;
+}
+
+EffectPlan plan(const scene::Case& c) {
+    return plan_effects(c, mesh::build_scene_mesh(c, settings(0.25, 1.0)));
+}
+
+TEST(Plan, NoLuminaireAndNothingSelfLuminousMeansNoDirectLight) {
+    const EffectPlan p = plan(empty_room(0.5));
+    EXPECT_FALSE(p.direct.on);
+    EXPECT_EQ(p.direct.why, "no luminaire or self-luminous surface");
+}
+
+TEST(Plan, LuminairesAndSelfLuminousSurfacesAreCountedAsDirectLight) {
+    scene::Case c = empty_room(0.5);
+    c.luminaires.push_back(testing::lamp({2, 1.5, 2}, 1000));
+    c.surfaces.push_back(testing::rectangle("panel", {1, 1, 2.4}, {0, 1, 0}, {1, 0, 0}, false));
+    c.surfaces.back().bc.exitance_lm_m2 = 500.0;
+    const EffectPlan p = plan(c);
+    EXPECT_TRUE(p.direct.on);
+    EXPECT_EQ(p.direct.why, "1 luminaire, 1 self-luminous surface");
+}
+
+TEST(Plan, AnEmptyBoxIsConvexSoShadowsAreSkipped) {
+    scene::Case c = empty_room(0.5);
+    c.luminaires.push_back(testing::lamp({2, 1.5, 2}, 1000));
+    const EffectPlan p = plan(c);
+    EXPECT_FALSE(p.shadows.on);
+    EXPECT_EQ(p.shadows.why, "convex arrangement: nothing can occlude");
+}
+
+TEST(Plan, ADeskInTheRoomCanOccludeSoShadowsAreOn) {
+    scene::Case c = empty_room(0.5);
+    c.surfaces.push_back(testing::rectangle("desk", {1, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
+    EXPECT_TRUE(plan(c).shadows.on);
+}
+
+TEST(Plan, ALuminaireOutsideTheRoomSeesItFromBehindSoShadowsAreOn) {
+    scene::Case c = empty_room(0.5);
+    c.luminaires.push_back(testing::lamp({2, 1.5, 3.0}, 1000));  // above the ceiling
+    EXPECT_TRUE(plan(c).shadows.on);
+}
+
+TEST(Plan, EveryReflectanceZeroMeansNoInterreflection) {
+    EXPECT_FALSE(plan(empty_room(0.0)).interreflection.on);
+    EXPECT_EQ(plan(empty_room(0.0)).interreflection.why, "every reflectance is 0");
+    const EffectPlan p = plan(empty_room(0.35));
+    EXPECT_TRUE(p.interreflection.on);
+    EXPECT_EQ(p.interreflection.why, "max reflectance 0.35");
+}
+
+TEST(Plan, NoTemperatureOrFluxMeansNoThermalBand) {
+    const EffectPlan p = plan(empty_room(0.5));
+    EXPECT_FALSE(p.thermal.on);
+    EXPECT_EQ(p.thermal.why, "no temperature or heat flux given");
+}
+
+TEST(Plan, EffectsTableOverridesEveryAutomaticDecision) {
+    scene::Case c = empty_room(0.0);
+    c.effects.shadows = scene::EffectMode::on;
+    c.effects.interreflection = scene::EffectMode::on;
+    c.effects.direct = scene::EffectMode::off;
+    const EffectPlan p = plan(c);
+    EXPECT_TRUE(p.shadows.on);
+    EXPECT_EQ(p.shadows.why, "forced on in [effects]");
+    EXPECT_TRUE(p.interreflection.on);
+    EXPECT_FALSE(p.direct.on);
+    EXPECT_EQ(p.direct.why, "forced off in [effects]");
+
+    scene::Case d = empty_room(0.5);
+    d.surfaces.push_back(testing::rectangle("desk", {1, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
+    d.effects.shadows = scene::EffectMode::off;
+    EXPECT_FALSE(plan(d).shadows.on);
+}
+
+TEST(Plan, ThermalForcedOnIsRefusedInThisVersion) {
+    scene::Case c = empty_room(0.5);
+    c.effects.thermal = scene::EffectMode::on;
+    EXPECT_THROW(plan(c), scene::InputError);
+}
+
+TEST(Plan, SkippingShadowsInAConvexRoomGivesTheSameAnswer) {
+    scene::Case c = empty_room(0.5);
+    c.luminaires.push_back(testing::lamp({1.3, 1.1, 2.1}, 2000));
+    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.2, 1.0));
+    const EffectPlan skipped = plan_effects(c, m);
+    ASSERT_FALSE(skipped.shadows.on);
+    EffectPlan forced = skipped;
+    forced.shadows = {true, "forced on in [effects]"};
+    SolveOptions so;
+    so.converge = 1e-2;
+    const auto timed = [&](const EffectPlan& p, double& seconds) {
+        auto b = make_cpu_backend();
+        const auto t0 = std::chrono::steady_clock::now();
+        Solution s = solve(c, m, {}, p, *b, so);
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return s;
+    };
+    double t_skip = 0, t_on = 0;
+    const Solution a = timed(skipped, t_skip), b = timed(forced, t_on);
+    std::printf("convex room: shadows skipped %.2f s, forced on %.2f s\n", t_skip, t_on);
+    // Nothing occludes, so visibility is 1 for every pair either way: the same answer up to
+    // the rays' own misses at grazing corners (DESIGN §3's offset); 0.5 % is the bar.
+    for (const char* name : {"room/floor", "room/ceiling", "room/x-", "room/y+"}) {
+        const double sa = surface_mean_lux(m, a, name), sb = surface_mean_lux(m, b, name);
+        EXPECT_NEAR(sa, sb, 0.005 * sb) << name;
+    }
+    EXPECT_EQ(a.shots, b.shots);
+}
+
+}  // namespace
+}  // namespace exitance::solver
