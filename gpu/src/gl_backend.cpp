@@ -301,7 +301,6 @@ private:
         texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
         ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
         sums_buf_ = buffer(nullptr, std::max<std::size_t>(patches_, 1) * 4 * sizeof(float));
-
     }
 
     /// The occluder triangles, non-indexed, with their region id per vertex.

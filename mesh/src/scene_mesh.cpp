@@ -11,8 +11,6 @@
 #include <map>
 #include <numeric>
 #include <unistd.h>
-#include <cstdio>
-#include <cstdlib>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -278,18 +276,6 @@ std::int64_t default_texel_limit() {
     return static_cast<std::int64_t>(0.5 * bytes / 200.0);
 }
 
-struct PlaneFrame {
-    dvec3 origin, u, v, normal;
-    [[nodiscard]] dvec2 to2(const dvec3& p) const {
-        return {glm::dot(p - origin, u), glm::dot(p - origin, v)};
-    }
-    [[nodiscard]] dvec3 to3(const dvec2& q) const { return origin + q.x * u + q.y * v; }
-};
-
-dvec2 to2(const Face& f, const dvec3& p) {
-    return {glm::dot(p - f.origin, f.u), glm::dot(p - f.origin, f.v)};
-}
-
 /// Area (and first moment) of triangle `tri` inside chart cell (i, j) of face f.
 double cell_overlap(const Face& f, const std::array<dvec2, 3>& tri, int i, int j, dvec2& moment,
                     std::vector<dvec2>& poly, std::vector<dvec2>& scratch) {
@@ -420,7 +406,7 @@ std::vector<dvec2> missing_vertices(const Face& to, const std::vector<dvec3>& to
     std::vector<dvec2> out;
     for (const dvec3& p : from_vertices) {
         if (std::abs(glm::dot(p - to.origin, to.normal)) > tol) continue;
-        const dvec2 q = to2(to, p);
+        const dvec2 q = to.to2(p);
         if (boundary_distance2(to, q) > tol * tol) continue;
         bool have = false;
         for (const dvec3& w : to_vertices) have = have || glm::distance(w, p) <= tol;
@@ -437,21 +423,28 @@ std::size_t conform(std::vector<Face>& faces, std::vector<char> dirty, double to
     const std::size_t n = faces.size();
     std::vector<Box3> boxes(n);
     std::vector<std::vector<dvec3>> verts(n);
-    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(faces[k]);
+    for (std::size_t k = 0; k < n; ++k) {
+        boxes[k] = face_box(faces[k]);
+        if (!dirty[k]) verts[k] = boundary_vertices(faces[k], tol);
+    }
+    // A pair can gain vertices only where one side was re-meshed since it was last compared.
+    std::vector<char> changed(n, 1);
     constexpr int kRounds = 8;
     std::size_t left = 0;
     for (int round = 0; round <= kRounds; ++round) {
         for (std::size_t k = 0; k < n; ++k) {
-            if (!dirty[k] && !verts[k].empty()) continue;
+            if (!dirty[k]) continue;
             Face& f = faces[k];
-            if (dirty[k]) f.triangles = triangulate_region(f.boundary, f.splits, size_field(f), tol);
+            f.triangles = triangulate_region(f.boundary, f.splits, size_field(f), tol);
             verts[k] = boundary_vertices(f, tol);
         }
         std::fill(dirty.begin(), dirty.end(), 0);
         left = 0;
         for (std::size_t a = 0; a < n; ++a) {
             for (std::size_t b = 0; b < n; ++b) {
-                if (a == b || !boxes[a].touches(boxes[b], tol)) continue;
+                if (a == b || !(changed[a] || changed[b]) || !boxes[a].touches(boxes[b], tol)) {
+                    continue;
+                }
                 std::vector<dvec2> gain = missing_vertices(faces[a], verts[a], verts[b], tol);
                 left += gain.size();
                 if (round == kRounds || gain.empty()) continue;
@@ -460,6 +453,7 @@ std::size_t conform(std::vector<Face>& faces, std::vector<char> dirty, double to
             }
         }
         if (left == 0) break;
+        changed = dirty;
     }
     return left;
 }
@@ -517,15 +511,17 @@ void steal_texels(const Face& f, std::vector<std::vector<const TexelRecord*>>& o
 /// Rebuilds patches, the patch-major texel order and the occluders from every face's
 /// triangles; records[r] are region r's texels. Triangles that own no texel stay occluders
 /// but do not shoot (their area's texels belong to neighbours). Returns each new texel's
-/// record's `old`.
+/// record's `old`. covers[k] is cover_cells(m.faces[k]).
 std::vector<std::int32_t> assemble(SceneMesh& m,
-                                   const std::vector<std::vector<TexelRecord>>& records) {
+                                   const std::vector<std::vector<TexelRecord>>& records,
+                                   const std::vector<Cover>& covers) {
     std::vector<std::int32_t> old;
     m.patches.clear();
     m.texels = Texels{};
     m.occluders = Occluders{};
-    for (const Face& f : m.faces) {
-        const Cover cover = cover_cells(f);
+    for (std::size_t k = 0; k < m.faces.size(); ++k) {
+        const Face& f = m.faces[k];
+        const Cover& cover = covers[k];
         const int sides = f.two_sided ? 2 : 1;
         for (int side = 0; side < sides; ++side) {
             const int region = f.region + side;
@@ -535,14 +531,14 @@ std::vector<std::int32_t> assemble(SceneMesh& m,
             for (const TexelRecord& rec : records[static_cast<std::size_t>(region)]) {
                 int t = cover.owner[static_cast<std::size_t>(rec.cell)];
                 if (t < 0) {  // numerically uncovered: the triangle with the nearest centroid
-                    const dvec2 q = to2(f, rec.position);
+                    const dvec2 q = f.to2(rec.position);
                     double best = std::numeric_limits<double>::max();
-                    for (std::size_t k = 0; k < f.triangles.size(); ++k) {
-                        const auto& tri = f.triangles[k];
+                    for (std::size_t n = 0; n < f.triangles.size(); ++n) {
+                        const auto& tri = f.triangles[n];
                         const dvec2 c = (tri[0] + tri[1] + tri[2]) / 3.0;
                         if (glm::dot(c - q, c - q) < best) {
                             best = glm::dot(c - q, c - q);
-                            t = static_cast<int>(k);
+                            t = static_cast<int>(n);
                         }
                     }
                 }
@@ -609,8 +605,8 @@ void warn_coplanar_overlaps(SceneMesh& m, double tol) {
             // Overlap area: every triangle of b clipped by every triangle of a, in a's frame.
             double overlap = 0.0;
             for (const auto& tb : fb.triangles) {
-                std::array<dvec2, 3> q = {to2(fa, fb.to3(tb[0])), to2(fa, fb.to3(tb[1])),
-                                          to2(fa, fb.to3(tb[2]))};
+                std::array<dvec2, 3> q = {fa.to2(fb.to3(tb[0])), fa.to2(fb.to3(tb[1])),
+                                          fa.to2(fb.to3(tb[2]))};
                 const double orient = (q[1].x - q[0].x) * (q[2].y - q[0].y) -
                                       (q[1].y - q[0].y) * (q[2].x - q[0].x);
                 if (orient < 0.0) std::swap(q[1], q[2]);
@@ -674,23 +670,18 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
                 }
             }
         }
-        PlaneFrame f;
-        f.normal = in.normal;
-        f.origin = in.segments[0][0];
-        dvec3 u = in.u_hint - glm::dot(in.u_hint, f.normal) * f.normal;
-        if (glm::length(u) < 1e-12) u = glm::cross(f.normal, dvec3(1, 0, 0));
-        if (glm::length(u) < 1e-12) u = glm::cross(f.normal, dvec3(0, 1, 0));
-        f.u = glm::normalize(u);
-        f.v = glm::cross(f.normal, f.u);
         Face& face = m.faces[k];
-        face.origin = f.origin;
-        face.u = f.u;
-        face.v = f.v;
-        face.normal = f.normal;
+        face.normal = in.normal;
+        face.origin = in.segments[0][0];
+        dvec3 u = in.u_hint - glm::dot(in.u_hint, face.normal) * face.normal;
+        if (glm::length(u) < 1e-12) u = glm::cross(face.normal, dvec3(1, 0, 0));
+        if (glm::length(u) < 1e-12) u = glm::cross(face.normal, dvec3(0, 1, 0));
+        face.u = glm::normalize(u);
+        face.v = glm::cross(face.normal, face.u);
         face.two_sided = in.two_sided;
         dvec2 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
         for (const auto& [a, b] : in.segments) {
-            const dvec2 a2 = f.to2(a), b2 = f.to2(b);
+            const dvec2 a2 = face.to2(a), b2 = face.to2(b);
             face.boundary.push_back({a2, b2});
             lo = glm::min(lo, glm::min(a2, b2));
             hi = glm::max(hi, glm::max(a2, b2));
@@ -723,6 +714,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
 
     // Regions and charts, one per side; texels are the chart cells the region covers.
     std::vector<std::vector<TexelRecord>> records;
+    std::vector<Cover> covers;
     for (std::size_t k = 0; k < inputs.size(); ++k) {
         const FaceInput& in = inputs[k];
         Face& face = m.faces[k];
@@ -730,7 +722,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
             throw scene::InputError(c.surfaces[static_cast<std::size_t>(in.surface)].loc,
                                     fmt::format("surface '{}' encloses no area", in.name));
         }
-        const Cover cover = cover_cells(face);
+        const Cover& cover = covers.emplace_back(cover_cells(face));
         const double cell_area = face.cell.x * face.cell.y;
         std::vector<TexelRecord> cover_records;
         double area = 0.0;
@@ -775,7 +767,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
             records.push_back(cover_records);
         }
     }
-    assemble(m, records);
+    assemble(m, records, covers);
     warn_coplanar_overlaps(m, tol);
     m.bounds_min = dvec3(std::numeric_limits<double>::max());
     m.bounds_max = dvec3(-std::numeric_limits<double>::max());
@@ -843,7 +835,9 @@ std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch
     // Visibility needs the surfaces, not the patches: the occluders stay the starting
     // triangulation, so refinement does not make every visibility query dearer.
     Occluders occluders = std::move(m.occluders);
-    old_of = assemble(m, records);
+    std::vector<Cover> covers;
+    for (const Face& f : m.faces) covers.push_back(cover_cells(f));
+    old_of = assemble(m, records, covers);
     m.occluders = std::move(occluders);
     return old_of;
 }

@@ -9,6 +9,7 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/geometric.hpp>
 
 #include "exitance/scene/case.h"
 
@@ -82,6 +83,9 @@ struct Face {
     std::vector<glm::dvec2> splits;     ///< boundary points a neighbour's vertices forced
     std::vector<double> size_m;         ///< per cell: the longest patch edge wanted there
     [[nodiscard]] glm::dvec3 to3(const glm::dvec2& q) const { return origin + q.x * u + q.y * v; }
+    [[nodiscard]] glm::dvec2 to2(const glm::dvec3& p) const {
+        return {glm::dot(p - origin, u), glm::dot(p - origin, v)};
+    }
 };
 
 struct MeshSettings {
