@@ -6,9 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 namespace exitance::solver {
 namespace {
@@ -39,14 +36,15 @@ std::vector<std::int32_t> refine(mesh::SceneMesh& m, std::vector<double>& H,
                                  const RefineOptions& o, bool coarsen, int& rounds) {
     std::vector<std::int32_t> total;
     for (int round = 0; round < o.max_rounds; ++round) {
+        // repatch clamps the sizes to [min_size_m, max_size_m]: a patch already at a bound
+        // changes nothing there.
         std::vector<double> scale(m.patches.size(), 1.0);
         for (std::size_t p = 0; p < m.patches.size(); ++p) {
             const double cv = patch_cv(m, H, p);
-            const double h = mesh::size_field_at(m, static_cast<int>(p));
-            if (cv > o.cv && h > o.min_size_m) {
+            if (cv > o.cv) {
                 scale[p] = 0.5;
-            } else if (coarsen && round == 0 && cv < 0.25 * o.cv && h >= o.start_size_m &&
-                       h < o.max_size_m) {
+            } else if (coarsen && round == 0 && cv < 0.25 * o.cv &&
+                       mesh::size_field_at(m, static_cast<int>(p)) >= o.start_size_m) {
                 scale[p] = 2.0;
             }
         }
@@ -230,16 +228,6 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     s.sensor_lux.assign(virtual_H.begin() + receivers.sensor_first, virtual_H.end());
     s.gather_s = seconds_since(t0);
     return s;
-}
-
-Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
-               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
-               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
-    if (options.refine.enabled) {
-        throw std::logic_error("solve: refinement needs a mesh it may change");
-    }
-    // Without refinement nothing writes to the mesh.
-    return solve(c, const_cast<mesh::SceneMesh&>(m), grids, plan, backend, options, progress);
 }
 
 double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name) {

@@ -90,12 +90,6 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh:
 /// Coefficient of variation (area-weighted) of the irradiance H over patch p's texels.
 double patch_cv(const mesh::SceneMesh& m, const std::vector<double>& texel_H, std::size_t p);
 
-/// The same on a mesh that stays as it is: options.refine.enabled must be false.
-Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
-               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
-               ShootingBackend& backend, const SolveOptions& options,
-               const Progress& progress = {});
-
 /// Area-weighted mean illuminance over all regions named `name` (or under it: "room").
 double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name);
 
