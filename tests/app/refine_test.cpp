@@ -8,20 +8,17 @@
 
 #include <gtest/gtest.h>
 
-#include "exitance/gpu/gl_backend.h"
 #include "exitance/solver/solve.h"
+#include "../support/gl_skip.h"
 #include "../support/scene_builders.h"
 
 namespace exitance {
 namespace {
 
-using glm::dvec3;
 
 /// A grey room with a desk under a lamp: a hard shadow on the floor, scallops on the walls.
 scene::Case desk_room() {
-    scene::Case c = testing::grey_case(0.5);
-    c.surfaces.push_back(testing::box("room", dvec3(0), dvec3(4, 3, 2.5)));
-    c.surfaces.push_back(testing::rectangle("desk", {1.2, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
+    scene::Case c = testing::desk_room(0.5);
     c.luminaires.push_back(testing::lamp({2.2, 1.4, 2.2}, 3000));
     return c;
 }
@@ -36,30 +33,20 @@ solver::RefineOptions refinement(double cv) {
     return r;
 }
 
-class Refinement : public ::testing::TestWithParam<std::string> {
+class Refinement : public testing::PerBackend {
 protected:
-    void SetUp() override {
-        if (GetParam() == "gl") {
-            try {
-                gpu::probe_gl();
-            } catch (const gpu::GlError& e) {
-                GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
-            }
-        }
-    }
     std::unique_ptr<solver::ShootingBackend> backend() const {
         gpu::GlOptions go;
         go.item_buffer_size = 256;  // the draft preset's: a quarter of the raster work
-        return GetParam() == "gl" ? gpu::make_gl_backend(go) : solver::make_cpu_backend();
+        return gl() ? gpu::make_gl_backend(go) : solver::make_cpu_backend();
     }
     /// Float on the GPU: the unshot sum is a float reduction.
-    [[nodiscard]] double rounding() const { return GetParam() == "gl" ? 1e-5 : 1e-12; }
+    [[nodiscard]] double rounding() const { return gl() ? 1e-5 : 1e-12; }
 };
 
 TEST_P(Refinement, RepatchHandsEveryTexelsUnshotFluxToTheNewPatches) {
     const scene::Case c = desk_room();
     mesh::SceneMesh m = mesh::build_scene_mesh(c, testing::settings(0.1, 1.0));
-    const solver::EffectPlan plan = solver::plan_effects(c, m);
     solver::Band band;
     band.rho.assign(m.texels.size(), 0.5);
     band.emission.assign(m.texels.size(), 0.0);
@@ -90,8 +77,7 @@ TEST_P(Refinement, RepatchHandsEveryTexelsUnshotFluxToTheNewPatches) {
         const auto t = static_cast<std::size_t>(p.first_texel + k);
         own += 0.5 * H_after[t] * m.texels.area_m2[t];
     }
-    EXPECT_NEAR(flux, own, 1e-5 * own);
-    (void)plan;
+    EXPECT_NEAR(flux, own, rounding() * own);
 }
 
 TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
@@ -102,7 +88,7 @@ TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
     // Converged loosely to keep CI short (llvmpipe takes ~16 ms a shot here); the office at
     // 1e-3 is in docs/ACCURACY.md.
     solver::SolveOptions so;
-    so.converge = GetParam() == "gl" ? 5e-2 : 1e-2;
+    so.converge = gl() ? 5e-2 : 1e-2;
 
     mesh::SceneMesh uniform_mesh = start;
     const solver::Solution uniform = solver::solve(c, uniform_mesh, grids, plan, *backend(), so);
@@ -119,7 +105,7 @@ TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
     EXPECT_LE(refined.patch_density_cv_p95, 0.15);
     EXPECT_LT(refined.patch_density_cv_p95, 0.5 * uniform.patch_density_cv_p95);
     // The accounting identity is untouched by regrouping texels.
-    EXPECT_LT(refined.energy.balance_error(), GetParam() == "gl" ? 1e-4 : 1e-6);
+    EXPECT_LT(refined.energy.balance_error(), gl() ? 1e-4 : 1e-6);
     ASSERT_TRUE(refined.converged);
     // Same physics: the direct part is per texel either way; what moves is how reflected
     // light is shot. Surface means agree within 1 %, plus the unshot remainder (up to

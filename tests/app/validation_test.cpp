@@ -9,6 +9,7 @@
 
 #include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
+#include "../support/gl_skip.h"
 #include "../support/scene_builders.h"
 
 namespace exitance::app {
@@ -49,18 +50,8 @@ void expect_all_checks_pass(const CaseRun& r) {
 }
 
 /// Runs on each backend; gl skips cleanly where no headless context can be made.
-class Conformance : public ::testing::TestWithParam<std::string> {
+class Conformance : public testing::PerBackend {
 protected:
-    void SetUp() override {
-        if (GetParam() == "gl") {
-            try {
-                gpu::probe_gl();
-            } catch (const gpu::GlError& e) {
-                GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
-            }
-        }
-    }
-    [[nodiscard]] bool gl() const { return GetParam() == "gl"; }
     /// Float on the GPU: about 1e-7 per operation, a few hundred operations deep.
     [[nodiscard]] double rounding() const { return gl() ? 1e-5 : 1e-9; }
 };
@@ -175,11 +166,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::Values("cpu", "gl"),
                          [](const auto& param_info) { return param_info.param; });
 
 TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
-    try {
-        gpu::probe_gl();
-    } catch (const gpu::GlError& e) {
-        GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
-    }
+    EXITANCE_SKIP_WITHOUT_GL();
     // Draft quality keeps this inside CI; the normal-quality comparison is in docs/ACCURACY.md.
     const std::vector<scene::Override> draft = {{"solver.quality", "\"draft\""}};
     const CaseRun cpu = solve_case("office/office.toml", "cpu", draft);
@@ -209,11 +196,7 @@ TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
 }
 
 TEST(GlAgainstCpu, UndersideOfATwoSidedPlateGetsItsReflectedLight) {
-    try {
-        gpu::probe_gl();
-    } catch (const gpu::GlError& e) {
-        GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
-    }
+    EXITANCE_SKIP_WITHOUT_GL();
     // A two-sided plate in a grey box, the lamp above it: the underside sees only reflected
     // light. Only the front side is drawn into the item buffer, so the back side must look for
     // the front's id there (it once read 0 on gl).
@@ -222,7 +205,7 @@ TEST(GlAgainstCpu, UndersideOfATwoSidedPlateGetsItsReflectedLight) {
     c.surfaces.push_back(testing::rectangle("plate", {1, 1, 1.5}, {1, 0, 0}, {0, 1, 0}, true));
     c.luminaires.push_back(testing::lamp({1.5, 1.5, 2.5}, 1000));
     const mesh::MeshSettings ms = testing::settings(0.1, 1.0);
-    const mesh::SceneMesh m = mesh::build_scene_mesh(c, ms);
+    mesh::SceneMesh m = mesh::build_scene_mesh(c, ms);
     const solver::EffectPlan plan = solver::plan_effects(c, m);
     solver::SolveOptions so;
     so.converge = 5e-2;  // the first bounces are what reaches the underside

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "exitance/gpu/gl_backend.h"
+#include "../support/gl_skip.h"
 #include "exitance/solver/form_factor.h"
 
 namespace exitance::gpu {
@@ -16,11 +17,7 @@ namespace {
 using glm::vec3;
 
 TEST(GlslKernels, MatchTheCppTwinInFloat) {
-    try {
-        probe_gl();
-    } catch (const GlError& e) {
-        GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();
-    }
+    EXITANCE_SKIP_WITHOUT_GL();
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     std::vector<KernelProbe> probes;

@@ -60,19 +60,13 @@ std::vector<double> halve_left_floor(const SceneMesh& m) {
     return scale;
 }
 
-scene::Case room_with_desk() {
-    scene::Case c = testing::grey_case(0.5);
-    c.surfaces.push_back(testing::box("room", dvec3(0), dvec3(4, 3, 2.5)));
-    c.surfaces.push_back(testing::rectangle("desk", {1, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
-    return c;
-}
-
 TEST(Repatch, WallAndFloorShareEveryVertexAlongTheirEdgeBeforeAndAfterRefinement) {
-    SceneMesh m = build_scene_mesh(room_with_desk(), settings(0.05, 0.5));
+    SceneMesh m = build_scene_mesh(testing::desk_room(0.5), settings(0.05, 0.5));
     const int floor = find_regions(m, "room/floor").at(0);
     const int wall = find_regions(m, "room/y-").at(0);  // the wall along y = 0
     const dvec3 a(0, 0, 0), d(1, 0, 0);
-    EXPECT_EQ(vertices_on_line(m, floor, a, d), vertices_on_line(m, wall, a, d));
+    const auto before = vertices_on_line(m, floor, a, d);
+    EXPECT_EQ(before, vertices_on_line(m, wall, a, d));
     EXPECT_EQ(count_t_junctions(m), 0u);
 
     int changed = 0;
@@ -80,16 +74,15 @@ TEST(Repatch, WallAndFloorShareEveryVertexAlongTheirEdgeBeforeAndAfterRefinement
     EXPECT_GE(changed, 1);
     const auto on_floor = vertices_on_line(m, floor, a, d);
     // The refined floor has more vertices along the wall than before; the wall took them all.
-    EXPECT_GT(on_floor.size(), 9u);
+    EXPECT_GT(on_floor.size(), before.size());
     EXPECT_EQ(on_floor, vertices_on_line(m, wall, a, d));
     EXPECT_EQ(count_t_junctions(m), 0u);
     for (const std::string& w : m.warnings) ADD_FAILURE() << w;
 }
 
 TEST(Repatch, KeepsEveryTexelAndTheAreasAndTilesEachFaceWithWellShapedPatches) {
-    SceneMesh m = build_scene_mesh(room_with_desk(), settings(0.05, 0.5));
+    SceneMesh m = build_scene_mesh(testing::desk_room(0.5), settings(0.05, 0.5));
     const SceneMesh before = m;
-    const std::size_t patches_before = m.patches.size();
     const std::vector<std::int32_t> old = repatch(m, halve_left_floor(m), 0.1, 1.0);
 
     ASSERT_EQ(old.size(), before.texels.size());
@@ -102,9 +95,17 @@ TEST(Repatch, KeepsEveryTexelAndTheAreasAndTilesEachFaceWithWellShapedPatches) {
         ASSERT_EQ(m.texels.i[t], before.texels.i[o]);
         ASSERT_EQ(m.texels.j[t], before.texels.j[o]);
         ASSERT_EQ(m.texels.area_m2[t], before.texels.area_m2[o]);
-        ASSERT_EQ(m.texels.patch[t] >= 0, true);
+        const Patch& p = m.patches[static_cast<std::size_t>(m.texels.patch[t])];
+        ASSERT_GE(std::int32_t(t), p.first_texel);
+        ASSERT_LT(std::int32_t(t), p.first_texel + p.texel_count);
     }
-    EXPECT_GT(m.patches.size(), patches_before + 20);
+    // Halving the edge quarters the area per patch: the refined half of the floor holds well
+    // over twice its patches (grading into the unrefined half takes some of the four).
+    const auto left_floor_patches = [](const SceneMesh& mesh) {
+        const std::vector<double> s = halve_left_floor(mesh);
+        return std::count(s.begin(), s.end(), 0.5);
+    };
+    EXPECT_GT(left_floor_patches(m), 2 * left_floor_patches(before));
 
     // Patches tile each region: their triangles' areas sum to the region's area, and every
     // patch owns a texel.
@@ -126,7 +127,7 @@ TEST(Repatch, KeepsEveryTexelAndTheAreasAndTilesEachFaceWithWellShapedPatches) {
 }
 
 TEST(Repatch, ScaleOneChangesNothing) {
-    SceneMesh m = build_scene_mesh(room_with_desk(), settings(0.05, 0.5));
+    SceneMesh m = build_scene_mesh(testing::desk_room(0.5), settings(0.05, 0.5));
     const std::size_t n = m.patches.size();
     int changed = -1;
     const auto old = repatch(m, std::vector<double>(n, 1.0), 0.1, 1.0, &changed);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -25,6 +26,21 @@ scene::Surface box(const std::string& name, const dvec3& max) {
 }
 
 scene::Case one_material() { return testing::grey_case(0.5); }
+
+/// A box room with a grid "wp" 0.8 m over its floor (spacing: the EN 12464-1 rule when
+/// not given).
+scene::Case workplane_room(const dvec3& size, double border_m, std::optional<double> spacing_m) {
+    scene::Case c = one_material();
+    c.surfaces.push_back(box("room", size));
+    scene::Grid g;
+    g.name = "wp";
+    g.over = "room/floor";
+    g.height_m = 0.8;
+    g.border_m = border_m;
+    g.spacing_m = spacing_m;
+    c.grids.push_back(g);
+    return c;
+}
 
 double texel_area(const SceneMesh& m, int region) {
     double a = 0;
@@ -157,15 +173,7 @@ TEST(Grid, En12464SpacingAndCellCentres) {
     // p = 0.2 * 5^log10(d): d = 10 m -> 1 m; d = 1 m -> 0.2 m.
     EXPECT_NEAR(en12464_spacing(10.0), 1.0, 1e-12);
     EXPECT_NEAR(en12464_spacing(1.0), 0.2, 1e-12);
-    scene::Case c = one_material();
-    c.surfaces.push_back(box("room", {4, 4, 3}));
-    scene::Grid g;
-    g.name = "wp";
-    g.over = "room/floor";
-    g.height_m = 0.8;
-    g.border_m = 0.25;
-    g.spacing_m = 0.5;
-    c.grids.push_back(g);
+    const scene::Case c = workplane_room({4, 4, 3}, 0.25, 0.5);
     const SceneMesh m = build_scene_mesh(c, settings(0.2, 1.0));
     const auto grids = build_grids(c, m);
     ASSERT_EQ(grids.size(), 1u);
@@ -208,14 +216,8 @@ TEST(Grid, En12464RuleChoosesDAndRoundsCounts) {
 }
 
 TEST(Grid, En12464GridPointsAtCellCentres) {
-    scene::Case c = one_material();
-    c.surfaces.push_back(box("room", {6, 5, 3}));
-    scene::Grid g;
-    g.name = "wp";
-    g.over = "room/floor";
-    g.height_m = 0.8;
-    g.border_m = 0.5;  // the area is 5 x 4 m: 8 x 6 cells of 0.625 x 0.6667 m
-    c.grids.push_back(g);
+    // The area is 5 x 4 m: 8 x 6 cells of 0.625 x 0.6667 m (EN 12464-1 spacing).
+    const scene::Case c = workplane_room({6, 5, 3}, 0.5, std::nullopt);
     const SceneMesh m = build_scene_mesh(c, settings(0.25, 1.0));
     const auto grids = build_grids(c, m);
     ASSERT_EQ(grids.size(), 1u);

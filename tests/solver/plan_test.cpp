@@ -51,9 +51,7 @@ TEST(Plan, AnEmptyBoxIsConvexSoShadowsAreSkipped) {
 }
 
 TEST(Plan, ADeskInTheRoomCanOccludeSoShadowsAreOn) {
-    scene::Case c = empty_room(0.5);
-    c.surfaces.push_back(testing::rectangle("desk", {1, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
-    EXPECT_TRUE(plan(c).shadows.on);
+    EXPECT_TRUE(plan(testing::desk_room(0.5)).shadows.on);
 }
 
 TEST(Plan, ALuminaireOutsideTheRoomSeesItFromBehindSoShadowsAreOn) {
@@ -63,8 +61,9 @@ TEST(Plan, ALuminaireOutsideTheRoomSeesItFromBehindSoShadowsAreOn) {
 }
 
 TEST(Plan, EveryReflectanceZeroMeansNoInterreflection) {
-    EXPECT_FALSE(plan(empty_room(0.0)).interreflection.on);
-    EXPECT_EQ(plan(empty_room(0.0)).interreflection.why, "every reflectance is 0");
+    const EffectPlan black = plan(empty_room(0.0));
+    EXPECT_FALSE(black.interreflection.on);
+    EXPECT_EQ(black.interreflection.why, "every reflectance is 0");
     const EffectPlan p = plan(empty_room(0.35));
     EXPECT_TRUE(p.interreflection.on);
     EXPECT_EQ(p.interreflection.why, "max reflectance 0.35");
@@ -88,8 +87,7 @@ TEST(Plan, EffectsTableOverridesEveryAutomaticDecision) {
     EXPECT_FALSE(p.direct.on);
     EXPECT_EQ(p.direct.why, "forced off in [effects]");
 
-    scene::Case d = empty_room(0.5);
-    d.surfaces.push_back(testing::rectangle("desk", {1, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
+    scene::Case d = testing::desk_room(0.5);
     d.effects.shadows = scene::EffectMode::off;
     EXPECT_FALSE(plan(d).shadows.on);
 }
@@ -103,7 +101,7 @@ TEST(Plan, ThermalForcedOnIsRefusedInThisVersion) {
 TEST(Plan, SkippingShadowsInAConvexRoomGivesTheSameAnswer) {
     scene::Case c = empty_room(0.5);
     c.luminaires.push_back(testing::lamp({1.3, 1.1, 2.1}, 2000));
-    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.2, 1.0));
+    mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.2, 1.0));
     const EffectPlan skipped = plan_effects(c, m);
     ASSERT_FALSE(skipped.shadows.on);
     EffectPlan forced = skipped;

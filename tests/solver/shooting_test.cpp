@@ -43,7 +43,7 @@ scene::Case l_room(double rho) {
     return c;
 }
 
-solver::Solution run(const scene::Case& c, const mesh::SceneMesh& m, double converge,
+solver::Solution run(const scene::Case& c, mesh::SceneMesh& m, double converge,
                      int samples = 1) {
     auto backend = solver::make_cpu_backend();
     solver::SolveOptions o;
@@ -101,7 +101,7 @@ TEST(Reciprocity, FaceToFaceFormFactorsAgreeBothWays) {
 
 TEST(EnergyBalance, ClosedNonConvexRoomConservesEnergy) {
     const scene::Case c = l_room(0.6);
-    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
+    mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
     const solver::EffectPlan plan = solver::plan_effects(c, m);
     EXPECT_TRUE(plan.shadows.on) << "an L-shaped room can occlude: " << plan.shadows.why;
     const solver::Solution s = run(c, m, 1e-2);
@@ -129,7 +129,7 @@ TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
     c.surfaces.push_back(box("room", dvec3(0), dvec3(3, 2, 2)));
     c.surfaces.push_back(testing::rectangle("plate", {1, 0.5, 1}, {1, 0, 0}, {0, 1, 0}, true));
     c.luminaires.push_back(lamp({1.5, 1.0, 1.8}, 1000));
-    const mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
+    mesh::SceneMesh m = mesh::build_scene_mesh(c, settings(0.1, 0.5));
     solver::Solution one, two;
     {
         tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);

@@ -61,6 +61,15 @@ inline scene::Surface polygon(const std::string& name, std::vector<glm::dvec3> p
     return s;
 }
 
+/// A 4 x 3 x 2.5 m box room with a two-sided 1.6 x 0.8 m desk top at z 0.75 (the geometry
+/// of cases/refinement/desk_shadow.toml), all in material 0 of reflectance rho.
+inline scene::Case desk_room(double rho) {
+    scene::Case c = grey_case(rho);
+    c.surfaces.push_back(box("room", glm::dvec3(0), glm::dvec3(4, 3, 2.5)));
+    c.surfaces.push_back(rectangle("desk", {1.2, 1, 0.75}, {1.6, 0, 0}, {0, 0.8, 0}, true));
+    return c;
+}
+
 /// An isotropic point source.
 inline scene::Luminaire lamp(const glm::dvec3& position, double flux_lm) {
     scene::Luminaire l;
