@@ -2,6 +2,8 @@ add_library(exitance_solver
   src/solve.cpp
   src/plan.cpp
   src/cpu_backend.cpp
+  src/enclosure.cpp
+  src/thermal.cpp
 )
 add_library(exitance::solver ALIAS exitance_solver)
 target_include_directories(exitance_solver PUBLIC include)

@@ -72,11 +72,14 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
                     1e3 * std::max(0.0, t.direct + t.solve - t.projection - t.form_factor) / n);
     }
     if (!s.converged) {
-        std::fprintf(stderr,
-                     "exitance: stopped at max_shots = %lld before converge = %g was reached "
-                     "(unshot %.3g %% of emitted); results written\n",
-                     static_cast<long long>(p.c.solver.max_shots), p.c.solver.converge,
-                     100.0 * s.unshot_fraction);
+        if (!s.visible_converged) {
+            std::fprintf(stderr,
+                         "exitance: stopped at max_shots = %lld before converge = %g was reached "
+                         "(unshot %.3g %% of emitted); results written\n",
+                         static_cast<long long>(p.c.solver.max_shots), p.c.solver.converge,
+                         100.0 * s.unshot_fraction);
+        }
+        if (!s.thermal.converged) std::fprintf(stderr, "%s\n", app::thermal_stop_message(p, s).c_str());
         return kNotConverged;
     }
     return kOk;

@@ -160,27 +160,42 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
             }
             case scene::Expect::Target::surface: {
                 r.what = fmt::format("surface {} {}", e.name, e.quantity);
-                if (e.quantity != "avg_lux") {
-                    r.got = std::nan("");  // thermal quantities: the thermal band is not built
-                    r.what += " (thermal band not in this version)";
-                } else {
+                if (e.quantity == "avg_lux") {
                     r.got = solver::surface_mean_lux(p.mesh, s, e.name);
+                    break;
+                }
+                r.got = std::nan("");
+                if (!s.thermal.on) r.what += " (the thermal band did not run)";
+                for (const solver::ThermalSurface& ts : s.thermal.surfaces) {
+                    if (ts.name != e.name) continue;
+                    r.got = e.quantity == "net_heat_W"      ? ts.net_heat_W
+                            : e.quantity == "net_heat_W_m2" ? ts.net_heat_W / ts.area_m2
+                                                            : ts.temperature_K;
                 }
                 break;
             }
             case scene::Expect::Target::energy_balance: {
-                // Closed scene: everything emitted is absorbed or still unshot; what escaped
-                // (discretisation error in a closed scene) counts against it.
-                r.what = "energy balance (absorbed + unshot = emitted)";
                 r.expected = 0.0;
-                const auto& en = s.energy;
-                r.got = en.emitted_lm > 0.0
-                            ? std::abs(en.emitted_lm - en.absorbed_lm - en.unshot_lm) / en.emitted_lm
-                            : 0.0;
-                r.error = r.got;
                 r.tolerance = e.rel_tol;
-                r.pass = r.got <= e.rel_tol;
-                out.push_back(r);
+                const auto& en = s.energy;
+                if (en.emitted_lm > 0.0 || !s.thermal.on) {
+                    // Closed scene: everything emitted is absorbed or still unshot; what
+                    // escaped (discretisation error in a closed scene) counts against it.
+                    r.what = "energy balance (absorbed + unshot = emitted)";
+                    r.got = en.emitted_lm > 0.0
+                                ? std::abs(en.emitted_lm - en.absorbed_lm - en.unshot_lm) / en.emitted_lm
+                                : 0.0;
+                    r.error = r.got;
+                    r.pass = r.got <= e.rel_tol;
+                    out.push_back(r);
+                }
+                if (s.thermal.on) {
+                    r.what = "thermal balance (sum of net heat = net to environment)";
+                    r.got = s.thermal.balance_error;
+                    r.error = r.got;
+                    r.pass = std::isfinite(r.got) && r.got <= e.rel_tol;
+                    out.push_back(r);
+                }
                 continue;
             }
         }
@@ -189,6 +204,28 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
         out.push_back(r);
     }
     return out;
+}
+
+std::string thermal_stop_message(const Prepared& p, const solver::Solution& s) {
+    const scene::Material* low = nullptr;
+    for (const mesh::Region& r : p.mesh.regions) {
+        const scene::Material& m = p.c.materials[static_cast<std::size_t>(r.material)];
+        if (r.bc.temperature_K && (!low || m.emissivity < low->emissivity)) low = &m;
+    }
+    std::string msg = fmt::format(
+        "exitance: the thermal band stopped at max_shots = {} before converge = {:g} was reached "
+        "(unshot {:.3g} % of emitted); results written",
+        p.c.solver.max_shots, p.c.solver.converge, 100.0 * s.thermal.unshot_fraction);
+    if (low && low->emissivity < 1.0) {
+        const double passes = std::log(p.c.solver.converge) / std::log(1.0 - low->emissivity);
+        msg += fmt::format(
+            ". The lowest emissivity with a fixed temperature is {:g} (material '{}', {}): each "
+            "shot there sends {:.3g} of the flux on, so about {:.0f} passes over the {} patches "
+            "(~{:.3g} shots) are needed; raise max_shots or converge",
+            low->emissivity, low->name, low->loc.str(), 1.0 - low->emissivity, passes,
+            p.mesh.patches.size(), passes * double(p.mesh.patches.size()));
+    }
+    return msg;
 }
 
 }  // namespace exitance::app

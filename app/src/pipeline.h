@@ -55,4 +55,8 @@ struct CheckResult {
 
 std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Solution& s);
 
+/// Why the thermal band stopped at max_shots, with what it would take: shooting in a closed
+/// enclosure needs about ln(converge) / ln(1 - eps) passes over the patches.
+std::string thermal_stop_message(const Prepared& p, const solver::Solution& s);
+
 }  // namespace exitance::app

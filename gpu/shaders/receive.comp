@@ -214,7 +214,7 @@ void main() {
         irradiance = intensity_toward(-d * inversesqrt(d2)) * max(0.0, dot(n, d) * inversesqrt(d2)) / d2;
     }
     // Virtual receivers neither occlude nor appear in the item buffer: depth decides.
-    float dH = irradiance > 0.0 ? irradiance * visibility(pos + 1e-5 * n, n, -1) : 0.0;
+    float dH = irradiance != 0.0 ? irradiance * visibility(pos + 1e-5 * n, n, -1) : 0.0;
     virtual_H[k] += dH;
 }
 #endif

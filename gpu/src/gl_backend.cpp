@@ -107,9 +107,9 @@ struct GpuChart {
     std::uint32_t info[4];
 };
 struct GpuResult {
-    float max_flux;
+    float max_flux;  ///< signed unshot flux of the patch with the largest magnitude
     std::uint32_t max_index;
-    float arrived, absorbed, unshot, pad[3];
+    float arrived, absorbed, unshot, unshot_magnitude, pad[2];
 };
 
 class GlBackend final : public solver::ShootingBackend {
@@ -227,7 +227,7 @@ public:
     }
 
     std::pair<int, double> select_shooter() override {
-        if (last_.max_index == 0xFFFFFFFFu || last_.max_flux <= 0.0f) return {-1, 0.0};
+        if (last_.max_index == 0xFFFFFFFFu || last_.max_flux == 0.0f) return {-1, 0.0};
         return {static_cast<int>(last_.max_index), double(last_.max_flux)};
     }
 
@@ -256,6 +256,7 @@ public:
     }
 
     [[nodiscard]] double unshot_lm() override { return double(last_.unshot); }
+    [[nodiscard]] double unshot_magnitude_lm() override { return double(last_.unshot_magnitude); }
 
     void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
         std::vector<float> h(std::size_t(atlas_w_) * std::size_t(atlas_h_));
@@ -647,6 +648,7 @@ public:
     std::pair<int, double> select_shooter() override { return backend_->select_shooter(); }
     solver::ShotTally shoot_patch(int p) override { return backend_->shoot_patch(p); }
     [[nodiscard]] double unshot_lm() override { return backend_->unshot_lm(); }
+    [[nodiscard]] double unshot_magnitude_lm() override { return backend_->unshot_magnitude_lm(); }
     void repatch(const mesh::SceneMesh& m, const solver::Band& b,
                  const std::vector<std::int32_t>& old_of) override {
         backend_->repatch(m, b, old_of);

@@ -106,6 +106,32 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
     json sensors = json::object();
     for (std::size_t k = 0; k < c.sensors.size(); ++k) sensors[c.sensors[k].name] = s.sensor_lux[k];
     j["sensors"] = sensors;
+    if (s.thermal.on) {
+        const solver::ThermalSolution& th = s.thermal;
+        json surfaces = json::object();
+        for (const solver::ThermalSurface& ts : th.surfaces) {
+            surfaces[ts.name] = {{"temperature_K", ts.temperature_K},
+                                 {"net_heat_W", ts.net_heat_W},
+                                 {"net_heat_W_m2", ts.net_heat_W / ts.area_m2},
+                                 {"area_m2", ts.area_m2},
+                                 {"condition", solver::to_string(ts.condition)},
+                                 {"temperature_min_K", ts.temperature_min_K},
+                                 {"temperature_max_K", ts.temperature_max_K}};
+        }
+        j["thermal"] = {{"surfaces", surfaces},
+                        {"balance_error", th.balance_error},
+                        {"environment_K", th.environment_K},
+                        {"closed", th.closed},
+                        {"escape_fraction", th.escape_fraction},
+                        {"net_heat_W", th.net_heat_W},
+                        {"to_environment_W", th.energy.escaped_lm},
+                        {"emitted_W", th.energy.emitted_lm},
+                        {"unshot_W", th.energy.unshot_lm},
+                        {"shots", th.shots},
+                        {"converged", th.converged},
+                        {"unshot_fraction", th.unshot_fraction},
+                        {"solve_s", th.solve_s}};
+    }
     return j;
 }
 
@@ -115,8 +141,10 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
     const auto t0 = std::chrono::steady_clock::now();
     std::filesystem::create_directories(dir);
 
+    const bool thermal = s.thermal.on;
     std::string text = "patch,surface,material,area_m2,cx,cy,cz,nx,ny,nz,illuminance_lux,"
-                       "exitance_lm_m2,incident_lm,absorbed_lm\n";
+                       "exitance_lm_m2,incident_lm,absorbed_lm";
+    text += thermal ? ",temperature_K,net_heat_W,net_heat_W_m2\n" : "\n";
     for (std::size_t p = 0; p < m.patches.size(); ++p) {
         const mesh::Patch& pa = m.patches[p];
         const mesh::Region& r = m.regions[static_cast<std::size_t>(pa.region)];
@@ -127,6 +155,12 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
                             num(pa.centroid.z), num(pa.normal.x), num(pa.normal.y),
                             num(pa.normal.z), num(pr.illuminance_lux), num(pr.exitance_lm_m2),
                             num(pr.incident_lm), num(pr.absorbed_lm));
+        if (thermal) {
+            const solver::ThermalPatch& tp = s.thermal.patches[p];
+            text.back() = ',';
+            text += fmt::format("{},{},{}\n", num(tp.temperature_K), num(tp.net_heat_W),
+                                num(tp.net_heat_W_m2));
+        }
     }
     write_file_atomic(dir / "patches.csv", text);
 
@@ -195,6 +229,19 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
                          "Emax {:.1f} lx, U0 {:.2f}",
                          g.name, g.points.size(), g.spacing_m, g.avg_lux, g.min_lux, g.max_lux,
                          g.u0));
+    }
+    if (s.thermal.on) {
+        const solver::ThermalSolution& th = s.thermal;
+        line(fmt::format("thermal   {} shots, {}, unshot {:.3g} %; {}, environment {:g} K; net heat "
+                         "sum {:.4g} W, to environment {:.4g} W, balance error {:.2g}",
+                         th.shots, th.converged ? "converged" : "NOT converged (max_shots reached)",
+                         100.0 * th.unshot_fraction, th.closed ? "closed" : "open",
+                         th.environment_K, th.net_heat_W, th.energy.escaped_lm, th.balance_error));
+        for (const solver::ThermalSurface& ts : th.surfaces) {
+            line(fmt::format("  {:<22} {:<11} T {:8.2f} K  net {:12.5g} W  {:10.4g} W/m2", ts.name,
+                             solver::to_string(ts.condition), ts.temperature_K, ts.net_heat_W,
+                             ts.net_heat_W / ts.area_m2));
+        }
     }
     if (!c.sensors.empty()) {
         std::string l = "sensors  ";

@@ -959,7 +959,7 @@ private:
                                      subject));
         }
         if (temperature) {
-            bc.temperature_K = r_.number(v, s, k, kPositive);
+            bc.temperature_K = r_.number(v, s, k, kNonNegative);  // 0 K: a black sink, as deep space
         } else {
             bc.heat_flux_W_m2 = r_.number(v, s, k);
         }
@@ -1287,7 +1287,7 @@ private:
         r_.for_each(
             t, s,
             {"sensor", "grid", "surface", "energy_balance", "lux", "avg_lux", "min_lux", "max_lux",
-             "u0", "net_heat_W", "temperature_K", "rel_tol", "abs_tol"},
+             "u0", "net_heat_W", "net_heat_W_m2", "temperature_K", "rel_tol", "abs_tol"},
             [&](const toml::key& key, const toml::node& v) {
                 const std::string_view k = key.str();
                 if (k == "sensor" || k == "grid" || k == "surface" || k == "energy_balance") {
@@ -1362,8 +1362,8 @@ private:
                 listed = "one of avg_lux, min_lux, max_lux or u0";
                 break;
             case Expect::Target::surface:
-                allowed = {"net_heat_W", "avg_lux", "temperature_K"};
-                listed = "one of net_heat_W, avg_lux or temperature_K";
+                allowed = {"net_heat_W", "net_heat_W_m2", "avg_lux", "temperature_K"};
+                listed = "one of net_heat_W, net_heat_W_m2, avg_lux or temperature_K";
                 break;
             case Expect::Target::energy_balance:
                 return;

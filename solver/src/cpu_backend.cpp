@@ -3,6 +3,7 @@
 /// number of threads. This is the yardstick the GPU backend is measured against.
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -28,9 +29,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Barycentric sample points on a triangle: centroids of the 4^level sub-triangles of
-/// repeated midpoint subdivision (stratified and deterministic).
-std::vector<dvec3> triangle_samples(int wanted) {
+/// Stratified, deterministic parts of a triangle: the 4^level sub-triangles of repeated
+/// midpoint subdivision (4^level <= wanted), in barycentric coordinates.
+std::vector<std::array<dvec3, 3>> triangle_parts(int wanted) {
     int level = 0;
     while (std::pow(4.0, level + 1) <= wanted) ++level;
     std::vector<std::array<dvec3, 3>> tris{{{dvec3(1, 0, 0), dvec3(0, 1, 0), dvec3(0, 0, 1)}}};
@@ -45,10 +46,11 @@ std::vector<dvec3> triangle_samples(int wanted) {
         }
         tris.swap(next);
     }
-    std::vector<dvec3> out;
-    for (const auto& t : tris) out.push_back((t[0] + t[1] + t[2]) / 3.0);
-    return out;
+    return tris;
 }
+
+/// Most shooter parts one visibility query weighs (4^5).
+constexpr int kMaxParts = 1024;
 
 /// Visibility samples per axis over a texel for point-source shots.
 constexpr int kPointVisibility = 4;
@@ -92,7 +94,7 @@ public:
         unshot_B_ = band.emission;
         vH_.assign(recv_.size(), 0.0);
         vF_.assign(recv_.size(), 0.0);
-        samples_ = triangle_samples(options.shooter_samples);
+        parts_ = triangle_parts(std::min(options.shooter_samples, kMaxParts));
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = 1e-7 * diameter_;
         set_patches(mesh, band);
@@ -159,7 +161,7 @@ public:
         int best = -1;
         double flux = 0.0;
         for (std::size_t p = 0; p < patch_unshot_.size(); ++p) {
-            if (patch_unshot_[p] > flux) {
+            if (std::abs(patch_unshot_[p]) > std::abs(flux)) {
                 flux = patch_unshot_[p];
                 best = static_cast<int>(p);
             }
@@ -199,10 +201,13 @@ public:
         times_.form_factor += seconds_since(t0);
 
         t0 = std::chrono::steady_clock::now();
-        std::vector<dvec3> targets(samples_.size());
-        for (std::size_t k = 0; k < samples_.size(); ++k) {
-            targets[k] = samples_[k].x * s.p[0] + samples_[k].y * s.p[1] + samples_[k].z * s.p[2];
+        std::vector<dvec3> targets(parts_.size()), corners(3 * parts_.size());
+        const auto at = [&](const dvec3& b) { return b.x * s.p[0] + b.y * s.p[1] + b.z * s.p[2]; };
+        for (std::size_t k = 0; k < parts_.size(); ++k) {
+            for (int q = 0; q < 3; ++q) corners[3 * k + q] = at(parts_[k][q]);
+            targets[k] = (corners[3 * k] + corners[3 * k + 1] + corners[3 * k + 2]) / 3.0;
         }
+        parts_world_ = corners.data();
         ShotTally tally = accumulate(targets.data(), static_cast<int>(targets.size()), true);
         tally.shot_lm = phi;
         times_.projection += seconds_since(t0);
@@ -212,6 +217,12 @@ public:
     [[nodiscard]] double unshot_lm() override {
         CompensatedSum s;
         for (double u : patch_unshot_) s.add(u);
+        return s.value();
+    }
+
+    [[nodiscard]] double unshot_magnitude_lm() override {
+        CompensatedSum s;
+        for (double u : patch_unshot_) s.add(std::abs(u));
         return s.value();
     }
 
@@ -375,16 +386,25 @@ private:
         return sum / (kPointVisibility * kPointVisibility);
     }
 
-    /// Fraction of `targets` visible from point o with normal n.
+    /// Fraction of `targets` visible from point o with normal n. For a shooting patch the
+    /// targets are the centroids of its parts, and where only some are seen each counts with
+    /// its own exact form factor: the fraction of the patch's form factor that is visible,
+    /// not of its area (an unweighted count is biased wherever the hidden part is the near or
+    /// the far one, and more samples do not cure it). Parts behind the receiver's plane are
+    /// outside the form factor already and do not count as hidden.
     double visibility(const dvec3& o, const dvec3& n, const dvec3* targets, int count,
                       bool target_is_surface) const {
         if (!opt_.shadows) return 1.0;
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         const dvec3 org = o + offset_ * n;
-        int seen = 0;
+        std::array<signed char, kMaxParts> seen_k{};
+        int seen = 0, tested = 0;
         for (int k = 0; k < count; ++k) {
             const dvec3 dir = targets[k] - org;
+            seen_k[static_cast<std::size_t>(k)] = -1;
+            if (target_is_surface && glm::dot(dir, n) <= 0.0) continue;
+            ++tested;
             const double len = glm::length(dir);
             RTCRay ray{};
             ray.org_x = float(org.x), ray.org_y = float(org.y), ray.org_z = float(org.z);
@@ -396,9 +416,21 @@ private:
             ray.flags = 0;
             ray.time = 0.0f;
             rtcOccluded1(scene_, &context, &ray);
-            seen += ray.tfar >= 0.0f ? 1 : 0;
+            const bool v = ray.tfar >= 0.0f;
+            seen_k[static_cast<std::size_t>(k)] = v ? 1 : 0;
+            seen += v ? 1 : 0;
         }
-        return double(seen) / double(count);
+        if (!target_is_surface) return double(seen) / double(count);
+        if (seen == 0 || seen == tested) return seen == 0 ? 0.0 : 1.0;
+        double visible = 0.0, all = 0.0;
+        for (int k = 0; k < count; ++k) {
+            const signed char v = seen_k[static_cast<std::size_t>(k)];
+            if (v < 0) continue;
+            const double f = form_factor_exact(o, n, parts_world_ + 3 * k, 3);
+            all += f;
+            visible += v > 0 ? f : 0.0;
+        }
+        return all > 0.0 ? visible / all : double(seen) / double(tested);
     }
 
     /// Applies visibility to the form factors in F_ (irradiance already scaled by the
@@ -408,7 +440,7 @@ private:
         parallel_patches([&](std::size_t q) {
             CompensatedSum arrived, absorbed, reflected;
             for_texels(q, [&](std::size_t t) {
-                if (F_[t] <= 0.0) return;
+                if (F_[t] == 0.0) return;  // signed in the thermal band
                 const double dH = F_[t] * texel_visibility(t, targets, count, target_is_surface);
                 const double a = m.texels.area_m2[t];
                 H_[t] += dH;
@@ -423,7 +455,7 @@ private:
             patch_unshot_[q] += reflected.value();
         });
         tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
-            if (vF_[k] <= 0.0) return;
+            if (vF_[k] == 0.0) return;
             vH_[k] += vF_[k] * visibility(recv_.position[k], recv_.normal[k], targets, count,
                                           target_is_surface);
         });
@@ -475,7 +507,9 @@ private:
     BackendOptions opt_;
     std::vector<double> H_, unshot_B_, F_, vH_, vF_;
     std::vector<double> patch_unshot_, arrived_, absorbed_, reflected_;
-    std::vector<dvec3> texel_normal_, samples_;
+    std::vector<dvec3> texel_normal_;
+    std::vector<std::array<dvec3, 3>> parts_;  ///< the shooter's parts, barycentric
+    const dvec3* parts_world_ = nullptr;       ///< this shot's parts, 3 corners each
     double diameter_ = 1.0, offset_ = 1e-7;
     StageTimes times_;
 };

@@ -85,17 +85,46 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
                rho_max > 0.0 ? fmt::format("max reflectance {:.3g}", rho_max)
                              : std::string("every reflectance is 0"));
 
-    if (c.effects.thermal == scene::EffectMode::on) {
-        throw scene::InputError(c.effects.loc, "effects.thermal = \"on\": the thermal band is "
-                                               "not part of this version");
-    }
-    bool thermal_bc = false;
+    std::size_t fixed = 0, flux = 0;
+    const scene::SourceLoc* first_flux = nullptr;
+    std::vector<std::string> named;
     for (const mesh::Region& r : m.regions) {
-        thermal_bc = thermal_bc || r.bc.temperature_K || r.bc.heat_flux_W_m2;
+        if (std::find(named.begin(), named.end(), r.name) != named.end()) continue;
+        if (r.bc.temperature_K) {
+            ++fixed;
+        } else if (r.bc.heat_flux_W_m2) {
+            ++flux;
+            if (!first_flux) first_flux = &r.bc.loc;
+        } else {
+            continue;
+        }
+        named.push_back(r.name);
     }
-    plan.thermal = {false, thermal_bc ? "temperatures or heat fluxes given, but the thermal band "
-                                        "is not part of this version: ignored"
-                                      : "no temperature or heat flux given"};
+    const bool thermal_bc = fixed + flux > 0;
+    why = thermal_bc ? fmt::format("{} surface{} with a temperature, {} with a heat flux", fixed,
+                                   fixed == 1 ? "" : "s", flux)
+                     : std::string("no temperature or heat flux given");
+    plan.thermal = decide(c.effects.thermal, thermal_bc, why);
+    if (plan.thermal.on) {
+        plan.enclosure = probe_enclosure(m);
+        if (plan.enclosure.closed() && fixed == 0) {
+            throw scene::InputError(
+                first_flux ? *first_flux : c.effects.loc,
+                fmt::format("the thermal band is ill-posed: the scene is closed (none of {} sample "
+                            "rays leaves it) and no surface has a fixed temperature_K, so the "
+                            "heat fluxes fix temperatures only up to a constant (and must sum to "
+                            "zero); give at least one surface temperature_K",
+                            plan.enclosure.rays));
+        }
+        if (!plan.enclosure.closed()) {
+            plan.thermal.why += fmt::format(", open to the environment at {:g} K ({:.3g} % of "
+                                            "sample rays leave)",
+                                            c.environment.temperature_K,
+                                            100.0 * plan.enclosure.escape_fraction());
+        } else {
+            plan.thermal.why += ", closed enclosure";
+        }
+    }
     return plan;
 }
 

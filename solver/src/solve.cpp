@@ -1,6 +1,7 @@
 /// The progressive loop and the reduction of backend results into what reports need.
 
 #include "exitance/solver/solve.h"
+#include "exitance/solver/thermal.h"
 
 #include <algorithm>
 #include <chrono>
@@ -100,84 +101,165 @@ double Energy::balance_error() const {
     return std::abs(emitted_lm - absorbed_lm - escaped_lm - unshot_lm) / emitted_lm;
 }
 
-Solution solve(const scene::Case& c, mesh::SceneMesh& m,
-               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
-               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
-    Solution s;
-    s.patches_start = m.patches.size();
-    Band band = make_band(c, m, plan);
-    const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
-    BackendOptions bo = options.backend;
-    bo.shadows = plan.shadows.on;
-    backend.upload(m, receivers, band, bo);
+namespace {
 
-    CompensatedSum emitted, absorbed, escaped;
+/// What one band's run through the shooting loop leaves.
+struct BandOutcome {
+    Band band;                       ///< in the final texel order
+    std::vector<double> H, virtual_H;
+    Energy energy;
+    long long shots = 0;
+    bool converged = true;
+    double unshot_fraction = 0.0;    ///< sum |unshot| / sum |emitted|
+    double solve_s = 0.0;
+};
+
+/// One band through the shooting loop: its point sources first, then the patch with the
+/// largest unshot flux in magnitude until the sum of |unshot| is at most converge times the
+/// sum of |emission| (max_shots counts every band's shots). With `refine_mesh` the mesh is
+/// refined at the two checkpoints and the band rebuilt from `make` for the new texel order.
+BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, mesh::SceneMesh& m,
+                       const mesh::VirtualReceivers& receivers,
+                       const std::vector<PointSource>& points, ShootingBackend& backend,
+                       const SolveOptions& options, const BackendOptions& bo, bool refine_mesh,
+                       const Progress& progress, Solution& s) {
+    BandOutcome out;
+    out.band = make(m);
+    backend.upload(m, receivers, out.band, bo);
+    CompensatedSum emitted, gross, absorbed, escaped;
     for (std::size_t t = 0; t < m.texels.size(); ++t) {
-        emitted.add(band.emission[t] * m.texels.area_m2[t]);
+        const double e = out.band.emission[t] * m.texels.area_m2[t];
+        emitted.add(e);
+        gross.add(std::abs(e));
     }
     const auto tally = [&](const ShotTally& st) {
         absorbed.add(st.absorbed_lm);
         escaped.add(st.shot_lm - st.arrived_lm);
+        ++out.shots;
         ++s.shots;
     };
 
     auto t0 = std::chrono::steady_clock::now();
-    if (plan.direct.on) {
-        for (const scene::LuminaireInstance& l : c.luminaire_instances()) {
-            emitted.add(l.flux_lm);
-            tally(backend.shoot_point(
-                {l.position, l.flux_lm, l.photometry, l.frame, l.intensity_scale}));
-        }
+    for (const PointSource& p : points) {
+        emitted.add(p.flux_lm);
+        gross.add(std::abs(p.flux_lm));
+        tally(backend.shoot_point(p));
     }
-    s.direct_s = seconds_since(t0);
+    s.direct_s += seconds_since(t0);
 
-    // Refinement checkpoints: after the direct light (the luminaires, or the first shot of
-    // every self-luminous patch), and after a first solve to ten times the target.
+    // Refinement checkpoints: after the direct light (the point sources, or the first shot of
+    // every emitting patch), and after a first solve to ten times the target.
     const RefineOptions& ro = options.refine;
     long long emitters = 0;
     for (const mesh::Patch& p : m.patches) {
-        emitters += band.emission[static_cast<std::size_t>(p.first_texel)] > 0.0 ? 1 : 0;
+        emitters += out.band.emission[static_cast<std::size_t>(p.first_texel)] != 0.0 ? 1 : 0;
     }
     int checkpoints_done = 0;
     const auto checkpoint = [&](bool coarsen) {
         const auto tr = std::chrono::steady_clock::now();
         std::vector<double> H, vH;
         backend.read_irradiance(H, vH);
+        // Where the band emits less than nothing, H is signed: its spread is what matters.
+        for (double& h : H) h = std::abs(h);
         const std::vector<std::int32_t> old = refine(m, H, ro, coarsen, s.refine_rounds);
         if (!old.empty()) {
-            band = make_band(c, m, plan);
-            backend.repatch(m, band, old);
+            out.band = make(m);
+            backend.repatch(m, out.band, old);
         }
         ++checkpoints_done;
         s.refine_s += seconds_since(tr);
     };
 
     t0 = std::chrono::steady_clock::now();
-    const double total = emitted.value();
+    const double total = gross.value();
     const double target = options.converge * total;
-    if (ro.enabled && s.shots > 0) checkpoint(true);
-    double unshot = backend.unshot_lm();
+    if (refine_mesh && out.shots > 0) checkpoint(true);
+    double unshot = backend.unshot_magnitude_lm();
     while (unshot > target && s.shots < options.max_shots) {
-        if (ro.enabled && checkpoints_done == 0 && s.shots >= emitters) checkpoint(true);
-        if (ro.enabled && checkpoints_done == 1 && unshot <= 10.0 * target) checkpoint(false);
+        if (refine_mesh && checkpoints_done == 0 && out.shots >= emitters) checkpoint(true);
+        if (refine_mesh && checkpoints_done == 1 && unshot <= 10.0 * target) checkpoint(false);
         const auto [patch, flux] = backend.select_shooter();
-        if (patch < 0 || flux <= 0.0) break;
+        if (patch < 0 || flux == 0.0) break;
         tally(backend.shoot_patch(patch));
-        unshot = backend.unshot_lm();
+        unshot = backend.unshot_magnitude_lm();
         if (progress && s.shots % 16 == 0 && !progress(s.shots, total > 0 ? unshot / total : 0.0)) {
             break;
         }
     }
-    s.solve_s = seconds_since(t0);
-    s.converged = unshot <= target;
-    s.energy = {total, absorbed.value(), escaped.value(), unshot};
-    s.unshot_fraction = total > 0.0 ? unshot / total : 0.0;
+    out.solve_s = seconds_since(t0);
+    out.converged = unshot <= target;
+    out.energy = {emitted.value(), absorbed.value(), escaped.value(), backend.unshot_lm()};
+    out.unshot_fraction = total > 0.0 ? unshot / total : 0.0;
+    backend.read_irradiance(out.H, out.virtual_H);
+    return out;
+}
+
+}  // namespace
+
+Solution solve(const scene::Case& c, mesh::SceneMesh& m,
+               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
+               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
+    Solution s;
+    s.patches_start = m.patches.size();
+    const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
+    BackendOptions bo = options.backend;
+    bo.shadows = plan.shadows.on;
+    bool refine_left = options.refine.enabled;
+
+    // The visible band runs where anything gives light.
+    const auto visible = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan); };
+    std::vector<PointSource> points;
+    if (plan.direct.on) {
+        for (const scene::LuminaireInstance& l : c.luminaire_instances()) {
+            points.emplace_back(l.position, l.flux_lm, l.photometry, l.frame, l.intensity_scale);
+        }
+    }
+    BandOutcome light;
+    {
+        light.band = visible(m);
+        const bool any = !points.empty() ||
+                         std::any_of(light.band.emission.begin(), light.band.emission.end(),
+                                     [](double e) { return e > 0.0; });
+        if (any) {
+            light = shoot_band(visible, m, receivers, points, backend, options, bo, refine_left,
+                               progress, s);
+            refine_left = false;
+        }
+    }
+    if (plan.thermal.on) {
+        const auto thermal = [&](const mesh::SceneMesh& mm) { return make_thermal_band(c, mm); };
+        BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, refine_left,
+                                      progress, s);
+        ThermalSolution& th = s.thermal;
+        th.on = true;
+        th.closed = plan.enclosure.closed();
+        th.escape_fraction = plan.enclosure.escape_fraction();
+        th.energy = heat.energy;
+        th.shots = heat.shots;
+        th.converged = heat.converged;
+        th.unshot_fraction = heat.unshot_fraction;
+        th.solve_s = heat.solve_s;
+        s.solve_s += heat.solve_s;
+        thermal_results(c, m, heat.band, heat.H, th);
+    }
+    // A band that did not run (or ran before a later band refined the mesh) reads as zero.
+    if (light.H.size() != m.texels.size()) {
+        light.band = visible(m);
+        light.H.assign(m.texels.size(), 0.0);
+        light.virtual_H.assign(receivers.size(), 0.0);
+    }
+    const Band& band = light.band;
+    s.solve_s += light.solve_s;
+    s.visible_converged = light.converged;
+    s.converged = light.converged && s.thermal.converged;
+    s.energy = light.energy;
+    s.unshot_fraction = light.unshot_fraction;
     s.stage = backend.times();
 
     // Gather: per-texel results into patches, grids and sensors.
-    t0 = std::chrono::steady_clock::now();
-    std::vector<double> virtual_H;
-    backend.read_irradiance(s.texel_H, virtual_H);
+    const auto t0 = std::chrono::steady_clock::now();
+    s.texel_H = std::move(light.H);
+    const std::vector<double>& virtual_H = light.virtual_H;
     const std::size_t nt = m.texels.size();
     s.texel_B.resize(nt);
     for (std::size_t t = 0; t < nt; ++t) {

@@ -17,8 +17,13 @@ namespace exitance::solver {
 
 /// One band's element data (DESIGN.md §1): per texel reflectance and self-emission.
 struct Band {
-    std::vector<double> rho;         ///< reflectance per texel, [0, 1)
-    std::vector<double> emission;    ///< E per texel (lm/m^2 or W/m^2), >= 0
+    /// Reflectance per texel: [0, 1) for light; 1 - emissivity, or 1 for a surface with a
+    /// given heat flux, in the thermal band.
+    std::vector<double> rho;
+    /// E per texel (lm/m^2 or W/m^2). The thermal band is solved relative to the environment
+    /// (DESIGN.md §6), so a surface colder than it, or one with a negative given flux, emits
+    /// less than nothing: backends shoot signed flux.
+    std::vector<double> emission;
 };
 
 /// A point source (luminaires are shot first, as points with no area): isotropic when
@@ -81,11 +86,15 @@ public:
     virtual void repatch(const mesh::SceneMesh& mesh, const Band& band,
                          const std::vector<std::int32_t>& old_of) = 0;
     virtual ShotTally shoot_point(const PointSource& source) = 0;
-    /// The patch with the most unshot flux and that flux (lm); patch -1 when none has any.
+    /// The patch with the largest unshot flux in magnitude and that (signed) flux (lm); patch
+    /// -1 when none has any.
     virtual std::pair<int, double> select_shooter() = 0;
     virtual ShotTally shoot_patch(int patch) = 0;
-    /// Total unshot flux (lm).
+    /// Total unshot flux (lm), signed: what the energy balance counts.
     [[nodiscard]] virtual double unshot_lm() = 0;
+    /// Sum over patches of |unshot flux|: what convergence is judged on (the same as
+    /// unshot_lm() where nothing emits less than nothing).
+    [[nodiscard]] virtual double unshot_magnitude_lm() = 0;
     /// Irradiance H (lux) per texel (mesh order) and per virtual receiver.
     virtual void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) = 0;
     [[nodiscard]] virtual StageTimes times() const = 0;

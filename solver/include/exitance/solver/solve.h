@@ -39,6 +39,56 @@ struct GridResult {
     double avg_lux = 0.0, min_lux = 0.0, max_lux = 0.0, u0 = 0.0;
 };
 
+/// How a surface takes part in the thermal band (DESIGN.md §6).
+enum class ThermalCondition {
+    temperature,  ///< temperature_K given: emits eps sigma T^4, reflects 1 - eps
+    heat_flux,    ///< heat_flux_W_m2 given: emits q, reflects everything it receives
+    reradiating,  ///< neither given: heat_flux_W_m2 = 0 (adiabatic)
+};
+const char* to_string(ThermalCondition c);
+
+struct ThermalPatch {
+    double temperature_K = 0.0;   ///< given, or solved from J - (1 - eps) H = eps sigma T^4
+    double net_heat_W = 0.0;      ///< net radiative power leaving, sum A (J - H)
+    double net_heat_W_m2 = 0.0;
+    double irradiance_W_m2 = 0.0; ///< mean H (absolute, environment included)
+    double radiosity_W_m2 = 0.0;  ///< mean J (absolute)
+};
+
+/// One named surface (all its regions and sides).
+struct ThermalSurface {
+    std::string name;
+    ThermalCondition condition = ThermalCondition::reradiating;
+    double area_m2 = 0.0;
+    /// Given, or for a given-flux surface ((q + eps H) / (eps sigma))^(1/4) with H its area-mean
+    /// irradiance: the temperature whose emission matches the surface's mean.
+    double temperature_K = 0.0;
+    double temperature_min_K = 0.0, temperature_max_K = 0.0;  ///< over its patches
+    double net_heat_W = 0.0;
+};
+
+struct ThermalSolution {
+    bool on = false;
+    double environment_K = 0.0;
+    bool closed = false;               ///< no sample ray leaves the scene (solver/enclosure.h)
+    double escape_fraction = 0.0;
+    std::vector<double> texel_H;       ///< irradiance per texel (W/m^2, absolute)
+    std::vector<double> texel_J;       ///< radiosity per texel (W/m^2, absolute)
+    std::vector<ThermalPatch> patches;
+    std::vector<ThermalSurface> surfaces;
+    /// Powers in W relative to the environment (emission eps sigma (T^4 - T_env^4)); escaped is
+    /// the net power the scene sends to the environment.
+    Energy energy;
+    double net_heat_W = 0.0;           ///< sum over surfaces
+    /// |sum of net heat - net power to the environment| / largest |net heat| of a surface; in a
+    /// closed scene what escaped is discretisation error, so there it counts against it.
+    double balance_error = 0.0;
+    long long shots = 0;
+    bool converged = true;
+    double unshot_fraction = 0.0;      ///< sum |unshot| / sum |emitted|
+    double solve_s = 0.0;
+};
+
 struct Solution {
     std::vector<double> texel_H;        ///< irradiance per texel (lux)
     std::vector<double> texel_B;        ///< exitance per texel (lm/m^2)
@@ -57,6 +107,8 @@ struct Solution {
     double direct_s = 0.0;              ///< wall time of the luminaire shots
     double solve_s = 0.0;               ///< wall time of the patch shots
     double gather_s = 0.0;              ///< reading back and reducing the results
+    bool visible_converged = true;      ///< the visible band reached converge
+    ThermalSolution thermal;            ///< thermal.on: the thermal band ran
 };
 
 /// Solution-driven patch refinement (DESIGN.md §5).
@@ -79,10 +131,12 @@ struct SolveOptions {
 /// Called now and then during shooting: shots so far, unshot / emitted. Return false to stop.
 using Progress = std::function<bool(long long shots, double unshot_fraction)>;
 
-/// Runs the whole visible-band solve: luminaires first, then the patch with the most unshot
-/// flux until unshot <= converge * emitted or max_shots. With options.refine.enabled the
-/// patches of `m` are refined from the solution (after the direct light, and again once
+/// Runs every band the plan asks for through one shooting loop: the visible band (luminaires
+/// first, then the patch with the most unshot flux until unshot <= converge * emitted or
+/// max_shots), then the thermal band the same way. With options.refine.enabled the patches
+/// of `m` are refined from the first band's solution (after the direct light, and again once
 /// unshot falls to ten times the target) and `m` holds the refined mesh afterwards.
+/// `converged` is true when every band converged; `shots` counts both.
 Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
                const EffectPlan& plan, ShootingBackend& backend, const SolveOptions& options,
                const Progress& progress = {});

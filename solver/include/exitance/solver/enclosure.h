@@ -1,0 +1,27 @@
+#pragma once
+/// Whether radiation can leave a scene: the thermal band is ill-posed in a closed enclosure
+/// with no fixed temperature (DESIGN.md §6), and a thermal engineer reads view-factor row
+/// sums against 1 only where the scene is closed.
+
+#include "exitance/mesh/scene_mesh.h"
+
+namespace exitance::solver {
+
+struct Enclosure {
+    long long rays = 0;     ///< cosine-distributed rays cast from every patch
+    long long escaped = 0;  ///< those that hit nothing, or the back of a one-sided surface
+    [[nodiscard]] double escape_fraction() const {
+        return rays > 0 ? double(escaped) / double(rays) : 1.0;
+    }
+    /// Closed: not one ray in ten thousand gets out (a shared edge may let a ray slip through
+    /// in float; an opening of 1e-4 of the view is already a stiff, nearly singular problem).
+    [[nodiscard]] bool closed() const { return rays > 0 && escape_fraction() < 1e-4; }
+};
+
+/// Casts `rays_per_patch` cosine-distributed rays (a deterministic Hammersley set) from the
+/// centroid of every patch into its front hemisphere, with Embree against the occluders.
+/// Radiation that strikes the back of a one-sided surface leaves the model as surely as
+/// radiation that hits nothing: both escape.
+Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch = 64);
+
+}  // namespace exitance::solver
