@@ -4,6 +4,7 @@ add_library(exitance_solver
   src/cpu_backend.cpp
   src/enclosure.cpp
   src/thermal.cpp
+  src/viewfactors.cpp
 )
 add_library(exitance::solver ALIAS exitance_solver)
 target_include_directories(exitance_solver PUBLIC include)

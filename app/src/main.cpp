@@ -2,6 +2,7 @@
 /// exit codes: 0 success, 2 bad input or usage, 3 max_shots reached, 1 anything else.
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -153,6 +154,34 @@ int cmd_validate(const std::vector<std::string>& cases, const CommonArgs& a) {
     return failed == 0 ? kOk : kFailure;
 }
 
+int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
+    const app::RunOptions o = run_options(a);
+    app::Prepared p = app::prepare(a.case_path, o);
+    print_warnings(p);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string note;
+    auto backend = app::make_backend(p.c.solver, note);
+    solver::BackendOptions bo;
+    bo.shadows = p.plan.shadows.on;
+    bo.shooter_samples = p.c.solver.shooter_samples;
+    bo.near_factor = p.c.solver.near_factor;
+    const solver::ViewFactors vf = solver::view_factors(p.mesh, *backend, bo);
+    const double time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report::RunInfo info;
+    info.version = app::kVersion;
+    info.backend = backend->name();
+    info.device = backend->device();
+    info.quality = scene::to_string(p.c.solver.quality);
+    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / p.c.name
+                                                      : std::filesystem::path(out_arg);
+    const solver::Enclosure enclosure = p.plan.thermal.on ? p.plan.enclosure
+                                                          : solver::probe_enclosure(p.mesh);
+    std::fputs(report::write_viewfactors(out, p.c, vf, enclosure, info, time_s).c_str(), stdout);
+    std::printf("report    %s/viewfactors.csv\n", out.string().c_str());
+    return kOk;
+}
+
 int cmd_info() {
     std::printf("exitance %s\n", app::kVersion);
     std::printf("backends\n");
@@ -206,6 +235,11 @@ int main(int argc, char** argv) {
     CLI::App* validate = cli.add_subcommand("validate", "run cases with [[expect]] and print pass/fail");
     validate->add_option("cases", cases, "case files")->required();
     add_common(validate, true);
+    CLI::App* viewfactors = cli.add_subcommand(
+        "viewfactors", "write the surface-to-surface view-factor matrix (viewfactors.csv)");
+    viewfactors->add_option("case", a.case_path, "case file (TOML)")->required();
+    viewfactors->add_option("--out", out, "output folder (default out/<case name>)");
+    add_common(viewfactors, true);
     CLI::App* info = cli.add_subcommand("info", "version and backends");
 
     try {
@@ -230,6 +264,7 @@ int main(int argc, char** argv) {
         if (*solve) return cmd_solve(a, out);
         if (*check) return cmd_check(a);
         if (*validate) return cmd_validate(cases, a);
+        if (*viewfactors) return cmd_viewfactors(a, out);
         if (*info) return cmd_info();
     } catch (const scene::InputError& e) {
         std::fprintf(stderr, "%s\n", e.what());

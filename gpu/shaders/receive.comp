@@ -151,12 +151,22 @@ void main() {
         if (dot(rc, rc) > reach * reach) {
             f = form_factor(pos, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area, u_near_factor);
         } else {
-            for (int a = 0; a < 2; ++a) {
-                for (int b = 0; b < 2; ++b) {
-                    vec2 g = mix(tx.uv, cell + vec2(kGauss[a], kGauss[b]), tx.full);
-                    vec3 q = ch.origin.xyz + g.x * du + g.y * dv;
-                    f += 0.25 * form_factor(q, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area,
-                                            u_near_factor);
+            // Beside the shooter (within its size plus a cell diagonal) F is log-singular
+            // along a shared edge: a whole cell there takes 2 x 2 Gauss in each of 4 x 4 parts.
+            float beside = sqrt(u_area) + length(du + dv);
+            int parts = dot(rc, rc) < beside * beside && tx.full > 0.5 ? 4 : 1;
+            float w = 0.25 / float(parts * parts);
+            for (int sa = 0; sa < parts; ++sa) {
+                for (int sb = 0; sb < parts; ++sb) {
+                    for (int a = 0; a < 2; ++a) {
+                        for (int b = 0; b < 2; ++b) {
+                            vec2 sub = (vec2(sa, sb) + vec2(kGauss[a], kGauss[b])) / float(parts);
+                            vec2 g = mix(tx.uv, cell + sub, tx.full);
+                            vec3 q = ch.origin.xyz + g.x * du + g.y * dv;
+                            f += w * form_factor(q, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area,
+                                                 u_near_factor);
+                        }
+                    }
                 }
             }
         }

@@ -254,4 +254,61 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
     return out;
 }
 
+std::string write_viewfactors(const std::filesystem::path& dir, const scene::Case& c,
+                              const solver::ViewFactors& vf, const solver::Enclosure& enclosure,
+                              const RunInfo& info, double time_s) {
+    std::filesystem::create_directories(dir);
+    const std::size_t n = vf.surfaces.size();
+    std::string text = "surface,area_m2";
+    for (const std::string& name : vf.surfaces) text += "," + csv_field(name);
+    text += ",row_sum,closure_error,reciprocity_error\n";
+    double worst_closure = 0.0, worst_reciprocity = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        text += csv_field(vf.surfaces[i]) + "," + num(vf.area_m2[i]);
+        for (double f : vf.F[i]) text += "," + num(f);
+        const double sum = vf.row_sum(i), rec = vf.reciprocity_error(i);
+        text += fmt::format(",{},{},{}\n", num(sum), num(sum - 1.0), num(rec));
+        worst_closure = std::max(worst_closure, std::abs(sum - 1.0));
+        worst_reciprocity = std::max(worst_reciprocity, rec);
+    }
+    write_file_atomic(dir / "viewfactors.csv", text);
+    const json j = {{"case", c.name},
+                    {"version", info.version},
+                    {"backend", info.backend},
+                    {"device", info.device},
+                    {"quality", info.quality},
+                    {"texel_size_m", c.solver.texel_size_m},
+                    {"patch_size_m", c.solver.patch_size_m},
+                    {"surfaces", n},
+                    {"view_factors", n * n},
+                    {"closed", enclosure.closed()},
+                    {"escape_fraction", enclosure.escape_fraction()},
+                    {"max_closure_error", worst_closure},
+                    {"max_reciprocity_error", worst_reciprocity},
+                    {"shots", vf.shots},
+                    {"time_s", time_s}};
+    write_file_atomic(dir / "viewfactors.json", j.dump(2) + "\n");
+
+    std::string out = fmt::format("exitance {}: view factors of '{}' on {} ({})\n", info.version,
+                                  c.name, info.backend, info.device);
+    out += fmt::format("surfaces  {} ({} view factors), {} shots, {:.3f} s; {}\n", n, n * n,
+                       vf.shots, time_s,
+                       enclosure.closed() ? "closed: rows should sum to 1"
+                                          : fmt::format("open: {:.3g} % of sample rays leave",
+                                                        100.0 * enclosure.escape_fraction()));
+    out += fmt::format("worst     |row sum - 1| {:.3g}, reciprocity error {:.3g}\n", worst_closure,
+                       worst_reciprocity);
+    if (n <= 12) {
+        std::string head = fmt::format("{:<14}", "F[from][to]");
+        for (const std::string& name : vf.surfaces) head += fmt::format(" {:>10.10}", name);
+        out += head + fmt::format(" {:>10}\n", "row sum");
+        for (std::size_t i = 0; i < n; ++i) {
+            std::string row = fmt::format("{:<14.14}", vf.surfaces[i]);
+            for (double f : vf.F[i]) row += fmt::format(" {:>10.6f}", f);
+            out += row + fmt::format(" {:>10.6f}\n", vf.row_sum(i));
+        }
+    }
+    return out;
+}
+
 }  // namespace exitance::report

@@ -12,6 +12,7 @@
 #include "exitance/scene/case.h"
 #include "exitance/solver/plan.h"
 #include "exitance/solver/solve.h"
+#include "exitance/solver/viewfactors.h"
 
 namespace exitance::report {
 
@@ -46,6 +47,12 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
 std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
                            const solver::EffectPlan& plan, const solver::Solution& s,
                            const RunInfo& info);
+
+/// Writes viewfactors.csv (surface, area_m2, one column per surface, row_sum, closure_error,
+/// reciprocity_error) and viewfactors.json into `dir`; returns the human summary.
+std::string write_viewfactors(const std::filesystem::path& dir, const scene::Case& c,
+                              const solver::ViewFactors& vf, const solver::Enclosure& enclosure,
+                              const RunInfo& info, double time_s);
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
