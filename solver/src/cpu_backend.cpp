@@ -208,6 +208,7 @@ public:
             targets[k] = (corners[3 * k] + corners[3 * k + 1] + corners[3 * k + 2]) / 3.0;
         }
         parts_world_ = corners.data();
+        for (int q = 0; q < 3; ++q) shooter_[q] = s.p[q];
         ShotTally tally = accumulate(targets.data(), static_cast<int>(targets.size()), true);
         tally.shot_lm = phi;
         times_.projection += seconds_since(t0);
@@ -390,47 +391,71 @@ private:
     /// targets are the centroids of its parts, and where only some are seen each counts with
     /// its own exact form factor: the fraction of the patch's form factor that is visible,
     /// not of its area (an unweighted count is biased wherever the hidden part is the near or
-    /// the far one, and more samples do not cure it). Parts behind the receiver's plane are
-    /// outside the form factor already and do not count as hidden.
+    /// the far one, and more samples do not cure it). A shooter that straddles the receiver's
+    /// plane has parts wholly or partly behind it: those behind are outside the form factor
+    /// already and must not count as hidden (that lost 2e-4 of the flux per bounce around a
+    /// plate inside a box), and a part cut by the plane is tested at the mean of its corners
+    /// in front.
     double visibility(const dvec3& o, const dvec3& n, const dvec3* targets, int count,
                       bool target_is_surface) const {
         if (!opt_.shadows) return 1.0;
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
         const dvec3 org = o + offset_ * n;
-        std::array<signed char, kMaxParts> seen_k{};
-        int seen = 0, tested = 0;
-        for (int k = 0; k < count; ++k) {
-            const dvec3 dir = targets[k] - org;
-            seen_k[static_cast<std::size_t>(k)] = -1;
-            if (target_is_surface && glm::dot(dir, n) <= 0.0) continue;
-            ++tested;
-            const double len = glm::length(dir);
-            RTCRay ray{};
-            ray.org_x = float(org.x), ray.org_y = float(org.y), ray.org_z = float(org.z);
-            ray.dir_x = float(dir.x), ray.dir_y = float(dir.y), ray.dir_z = float(dir.z);
-            ray.tnear = 0.0f;
-            // Stop short of a target on a surface so the shooter itself does not occlude.
-            ray.tfar = float(target_is_surface ? 1.0 - 1e-4 - 4.0 * offset_ / len : 1.0);
-            ray.mask = 0xFFFFFFFFu;
-            ray.flags = 0;
-            ray.time = 0.0f;
-            rtcOccluded1(scene_, &context, &ray);
-            const bool v = ray.tfar >= 0.0f;
-            seen_k[static_cast<std::size_t>(k)] = v ? 1 : 0;
-            seen += v ? 1 : 0;
+        const auto in_front = [&](const dvec3& p) { return glm::dot(p - org, n) > 0.0; };
+        bool straddles = false;
+        if (target_is_surface) {
+            for (int q = 0; q < 3; ++q) straddles |= !in_front(shooter_[q]);
         }
-        if (!target_is_surface) return double(seen) / double(count);
-        if (seen == 0 || seen == tested) return seen == 0 ? 0.0 : 1.0;
+        std::array<signed char, kMaxParts> seen_k{};
+        int seen = 0;
+        if (!straddles) {
+            for (int k = 0; k < count; ++k) {
+                const bool v = clear(org, targets[k], target_is_surface);
+                seen_k[static_cast<std::size_t>(k)] = v ? 1 : 0;
+                seen += v ? 1 : 0;
+            }
+            if (!target_is_surface || seen == 0 || seen == count) return double(seen) / double(count);
+        }
         double visible = 0.0, all = 0.0;
         for (int k = 0; k < count; ++k) {
-            const signed char v = seen_k[static_cast<std::size_t>(k)];
-            if (v < 0) continue;
-            const double f = form_factor_exact(o, n, parts_world_ + 3 * k, 3);
+            const dvec3* part = parts_world_ + 3 * k;
+            const double f = form_factor_exact(o, n, part, 3);
+            if (f <= 0.0) continue;
+            bool v = seen_k[static_cast<std::size_t>(k)] > 0;
+            if (straddles) {
+                dvec3 target = targets[k];
+                if (!in_front(target)) {
+                    dvec3 sum(0.0);
+                    int front = 0;
+                    for (int q = 0; q < 3; ++q) {
+                        if (in_front(part[q])) sum += part[q], ++front;
+                    }
+                    target = front > 0 ? sum / double(front) : target;
+                }
+                v = !in_front(target) || clear(org, target, true);
+            }
             all += f;
-            visible += v > 0 ? f : 0.0;
+            visible += v ? f : 0.0;
         }
-        return all > 0.0 ? visible / all : double(seen) / double(tested);
+        return all > 0.0 ? visible / all : 1.0;
+    }
+
+    /// Whether nothing lies between org and target (short of it when it is on a surface, so
+    /// the shooter itself does not occlude).
+    [[nodiscard]] bool clear(const dvec3& org, const dvec3& target, bool target_is_surface) const {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        const dvec3 dir = target - org;
+        const double len = glm::length(dir);
+        RTCRay ray{};
+        ray.org_x = float(org.x), ray.org_y = float(org.y), ray.org_z = float(org.z);
+        ray.dir_x = float(dir.x), ray.dir_y = float(dir.y), ray.dir_z = float(dir.z);
+        ray.tnear = 0.0f;
+        ray.tfar = float(target_is_surface ? 1.0 - 1e-4 - 4.0 * offset_ / len : 1.0);
+        ray.mask = 0xFFFFFFFFu;
+        ray.flags = 0;
+        ray.time = 0.0f;
+        rtcOccluded1(scene_, &context, &ray);
+        return ray.tfar >= 0.0f;
     }
 
     /// Applies visibility to the form factors in F_ (irradiance already scaled by the
@@ -510,6 +535,7 @@ private:
     std::vector<dvec3> texel_normal_;
     std::vector<std::array<dvec3, 3>> parts_;  ///< the shooter's parts, barycentric
     const dvec3* parts_world_ = nullptr;       ///< this shot's parts, 3 corners each
+    dvec3 shooter_[3];                         ///< this shot's triangle
     double diameter_ = 1.0, offset_ = 1e-7;
     StageTimes times_;
 };

@@ -9,6 +9,7 @@
 
 #include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
+#include "../support/case_run.h"
 #include "../support/gl_skip.h"
 #include "../support/scene_builders.h"
 
@@ -17,37 +18,15 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string case_path(const std::string& name) {
-    return std::string(EXITANCE_SOURCE_DIR) + "/cases/" + name;
-}
-
-struct CaseRun {
-    Prepared p;
-    solver::Solution s;
-};
-
-CaseRun solve_case(const std::string& name, const std::string& backend,
-                   std::vector<scene::Override> overrides = {}) {
-    RunOptions o;
-    o.overrides = std::move(overrides);
-    o.overrides.push_back({"solver.backend", "\"" + backend + "\""});
-    CaseRun r{prepare(case_path(name), o), {}};
-    report::RunInfo info;
-    r.s = app::run(r.p, o, info);
-    EXPECT_EQ(info.backend, backend);
-    return r;
-}
+using testing::CaseRun;
+using testing::solve_case;
 
 /// Illuminance on the floor from an isotropic point source at height h, horizontal distance s.
 double point_source_lux(double flux, double h, double s) {
     return flux / (4 * kPi) * h / std::pow(h * h + s * s, 1.5);
 }
 
-void expect_all_checks_pass(const CaseRun& r) {
-    for (const CheckResult& c : check_expectations(r.p, r.s)) {
-        EXPECT_TRUE(c.pass) << c.what << ": expected " << c.expected << ", got " << c.got;
-    }
-}
+using testing::expect_all_checks_pass;
 
 /// Runs on each backend; gl skips cleanly where no headless context can be made.
 class Conformance : public testing::PerBackend {

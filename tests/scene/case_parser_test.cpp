@@ -818,11 +818,11 @@ const ErrorCase kSurfaces[] = {
      "} }\n",
      "bad.toml:3:44: error: face 'room/floor' gives both temperature_K and heat_flux_W_m2: give "
      "one"},
-    {"temperature_not_positive", "[[surface]]\nname = \"plate\"\ntemperature_K = 0\n",
-     "bad.toml:3:17: error: temperature_K of surface 'plate' must be > 0, got 0"},
-    {"face_temperature_not_positive",
+    {"temperature_negative", "[[surface]]\nname = \"plate\"\ntemperature_K = -1\n",
+     "bad.toml:3:17: error: temperature_K of surface 'plate' must be >= 0, got -1"},
+    {"face_temperature_negative",
      "[[surface]]\nname = \"room\"\nfaces = { \"x-\" = { temperature_K = -3 } }\n",
-     "bad.toml:3:36: error: faces.x-.temperature_K of surface 'room' must be > 0, got -3"},
+     "bad.toml:3:36: error: faces.x-.temperature_K of surface 'room' must be >= 0, got -3"},
     {"heat_flux_not_finite", "[[surface]]\nname = \"plate\"\nheat_flux_W_m2 = -inf\n",
      "bad.toml:3:18: error: heat_flux_W_m2 of surface 'plate' must be finite, got -inf"},
     {"exitance_negative", "[[surface]]\nname = \"plate\"\nexitance_lm_m2 = -1\n",
@@ -974,7 +974,7 @@ const ErrorCase kFitAndExpect[] = {
      "bad.toml:3:1: error: [[expect]] for sensor 'S1' cannot check u0: give lux"},
     {"expect_surface_wrong_quantity", "[[expect]]\nsurface = \"plate\"\nlux = 5\n",
      "bad.toml:3:1: error: [[expect]] for surface 'plate' cannot check lux: give one of "
-     "net_heat_W, avg_lux or temperature_K"},
+     "net_heat_W, net_heat_W_m2, avg_lux or temperature_K"},
     {"expect_two_quantities", "[[expect]]\ngrid = \"wp\"\nmin_lux = 1\nmax_lux = 2\n",
      "bad.toml:4:1: error: [[expect]] has two quantities, min_lux and max_lux: give one per "
      "entry"},

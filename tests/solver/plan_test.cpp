@@ -92,10 +92,65 @@ TEST(Plan, EffectsTableOverridesEveryAutomaticDecision) {
     EXPECT_FALSE(plan(d).shadows.on);
 }
 
-TEST(Plan, ThermalForcedOnIsRefusedInThisVersion) {
+TEST(Plan, ATemperatureOrAHeatFluxTurnsTheThermalBandOnAndProbesTheEnclosure) {
     scene::Case c = empty_room(0.5);
+    c.surfaces[0].bc.temperature_K = 300.0;
+    c.surfaces[0].face_bc[0] = scene::BoundaryCondition{};
+    c.surfaces[0].face_bc[0]->heat_flux_W_m2 = 40.0;
+    const EffectPlan p = plan(c);
+    EXPECT_TRUE(p.thermal.on);
+    EXPECT_EQ(p.thermal.why, "5 surfaces with a temperature, 1 with a heat flux, closed enclosure");
+    EXPECT_TRUE(p.enclosure.closed());
+    EXPECT_EQ(p.enclosure.escaped, 0);
+    EXPECT_EQ(p.enclosure.rays, 64 * static_cast<long long>(
+                                         mesh::build_scene_mesh(c, settings(0.25, 1.0)).patches.size()));
+}
+
+TEST(Plan, ThermalForcedOnWithNoConditionsRunsWithEverySurfaceReradiating) {
+    scene::Case c = testing::grey_case(0.5);
+    c.surfaces.push_back(testing::rectangle("plate", {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, false));
     c.effects.thermal = scene::EffectMode::on;
-    EXPECT_THROW(plan(c), scene::InputError);
+    const EffectPlan p = plan(c);
+    EXPECT_TRUE(p.thermal.on);
+    EXPECT_EQ(p.thermal.why, "forced on in [effects], open to the environment at 0 K (100 % of "
+                             "sample rays leave)");
+}
+
+TEST(Plan, ThermalForcedOffIgnoresTheConditions) {
+    scene::Case c = empty_room(0.5);
+    c.surfaces[0].bc.temperature_K = 300.0;
+    c.effects.thermal = scene::EffectMode::off;
+    const EffectPlan p = plan(c);
+    EXPECT_FALSE(p.thermal.on);
+    EXPECT_EQ(p.enclosure.rays, 0);
+}
+
+TEST(Plan, AClosedSceneWithOnlyHeatFluxesIsIllPosed) {
+    scene::Case c = empty_room(0.5);
+    c.surfaces[0].bc.heat_flux_W_m2 = 0.0;
+    c.surfaces[0].bc.loc = {"room.toml", 7, 1};
+    try {
+        plan(c);
+        FAIL() << "expected an InputError";
+    } catch (const scene::InputError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("room.toml:7:1: error: the thermal band is ill-posed", 0), 0u)
+            << e.what();
+    }
+}
+
+TEST(Plan, TheBackOfAOneSidedSurfaceInsideAnEnclosureLetsRadiationOut) {
+    // A one-sided plate absorbs nothing on its back: what strikes it leaves the model, so the
+    // box is no longer closed; two-sided, it is.
+    for (const bool two_sided : {false, true}) {
+        scene::Case c = empty_room(0.5);
+        c.surfaces[0].bc.temperature_K = 300.0;
+        c.surfaces.push_back(testing::rectangle("plate", {1, 1, 1}, {1, 0, 0}, {0, 1, 0}, two_sided));
+        const Enclosure e = plan(c).enclosure;
+        EXPECT_EQ(e.closed(), two_sided);
+        if (!two_sided) {
+            EXPECT_GT(e.escape_fraction(), 0.01);
+        }
+    }
 }
 
 TEST(Plan, SkippingShadowsInAConvexRoomGivesTheSameAnswer) {
