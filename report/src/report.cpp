@@ -121,6 +121,7 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
         j["thermal"] = {{"surfaces", surfaces},
                         {"balance_error", th.balance_error},
                         {"environment_K", th.environment_K},
+                        {"reference_K", th.reference_K},
                         {"closed", th.closed},
                         {"escape_fraction", th.escape_fraction},
                         {"net_heat_W", th.net_heat_W},
@@ -232,11 +233,14 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
     }
     if (s.thermal.on) {
         const solver::ThermalSolution& th = s.thermal;
-        line(fmt::format("thermal   {} shots, {}, unshot {:.3g} %; {}, environment {:g} K; net heat "
-                         "sum {:.4g} W, to environment {:.4g} W, balance error {:.2g}",
+        line(fmt::format("thermal   {} shots, {}, unshot {:.3g} %; {}, solved relative to {:.2f} K; net "
+                         "heat sum {:.4g} W, {} {:.4g} W, balance error {:.2g}",
                          th.shots, th.converged ? "converged" : "NOT converged (max_shots reached)",
-                         100.0 * th.unshot_fraction, th.closed ? "closed" : "open",
-                         th.environment_K, th.net_heat_W, th.energy.escaped_lm, th.balance_error));
+                         100.0 * th.unshot_fraction,
+                         th.closed ? "closed" : fmt::format("open to {:g} K", th.environment_K),
+                         th.reference_K, th.net_heat_W,
+                         th.closed ? "escaped (discretisation)" : "to environment",
+                         th.energy.escaped_lm, th.balance_error));
         for (const solver::ThermalSurface& ts : th.surfaces) {
             line(fmt::format("  {:<22} {:<11} T {:8.2f} K  net {:12.5g} W  {:10.4g} W/m2", ts.name,
                              solver::to_string(ts.condition), ts.temperature_K, ts.net_heat_W,

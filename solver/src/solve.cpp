@@ -227,12 +227,16 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
         }
     }
     if (plan.thermal.on) {
-        const auto thermal = [&](const mesh::SceneMesh& mm) { return make_thermal_band(c, mm); };
+        const double reference = thermal_reference_K(c, m, plan.enclosure.closed());
+        const auto thermal = [&](const mesh::SceneMesh& mm) {
+            return make_thermal_band(c, mm, reference);
+        };
         BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, refine_left,
                                       progress, s);
         ThermalSolution& th = s.thermal;
         th.on = true;
         th.closed = plan.enclosure.closed();
+        th.reference_K = reference;
         th.escape_fraction = plan.enclosure.escape_fraction();
         th.energy = heat.energy;
         th.shots = heat.shots;

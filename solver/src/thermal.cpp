@@ -34,8 +34,23 @@ ThermalCondition thermal_condition(const mesh::Region& r) {
     return ThermalCondition::reradiating;
 }
 
-Band make_thermal_band(const scene::Case& c, const mesh::SceneMesh& m) {
-    const double env = emissive_power(c.environment.temperature_K);
+double thermal_reference_K(const scene::Case& c, const mesh::SceneMesh& m, bool closed) {
+    if (!closed || c.solver.thermal_reference == scene::ThermalReference::environment) {
+        return c.environment.temperature_K;
+    }
+    CompensatedSum weighted, weight;
+    for (const mesh::Region& r : m.regions) {
+        if (!r.bc.temperature_K) continue;
+        const double w = c.materials[static_cast<std::size_t>(r.material)].emissivity * r.area_m2;
+        weighted.add(w * emissive_power(*r.bc.temperature_K));
+        weight.add(w);
+    }
+    if (weight.value() <= 0.0) return c.environment.temperature_K;
+    return std::pow(weighted.value() / weight.value() / kSigma, 0.25);
+}
+
+Band make_thermal_band(const scene::Case& c, const mesh::SceneMesh& m, double reference_K) {
+    const double env = emissive_power(reference_K);
     std::vector<double> rho(m.regions.size()), emission(m.regions.size());
     for (std::size_t k = 0; k < m.regions.size(); ++k) {
         const mesh::Region& r = m.regions[k];
@@ -68,7 +83,7 @@ Band make_thermal_band(const scene::Case& c, const mesh::SceneMesh& m) {
 
 void thermal_results(const scene::Case& c, const mesh::SceneMesh& m, const Band& band,
                      const std::vector<double>& H_rel, ThermalSolution& out) {
-    const double env = emissive_power(c.environment.temperature_K);
+    const double env = emissive_power(out.reference_K);
     const std::size_t nt = m.texels.size();
     out.environment_K = c.environment.temperature_K;
     out.texel_H.resize(nt);

@@ -175,9 +175,19 @@ TEST_P(Thermal, H6IsothermalEnclosureAtLowEmissivity) {
     }
     EXPECT_LT(worst_flux, 0.01);
     EXPECT_LT(worst_t, 0.005);
+    EXPECT_EQ(r.s.thermal.reference_K, 0.0);  // the case asks for the environment's
     std::printf("H6 on %s: worst net flux %.2e of sigma T^4, worst reradiating T %.2e\n",
                 GetParam().c_str(), worst_flux, worst_t);
     expect_all_checks_pass(r);
+
+    // Relative to the closed scene's own mean temperature nothing emits: exact.
+    const CaseRun a = solve_case("thermal/h6_isothermal.toml", GetParam(),
+                                 {{"solver.thermal_reference", "\"auto\""}});
+    EXPECT_NEAR(a.s.thermal.reference_K, 500.0, 1e-9);
+    for (const auto& s : a.s.thermal.surfaces) {
+        EXPECT_NEAR(s.net_heat_W / s.area_m2, 0.0, 1e-9 * e) << s.name;
+        EXPECT_NEAR(s.temperature_K, 500.0, 1e-9) << s.name;
+    }
 }
 
 /// Solves the case file `text`, written into `dir`.
@@ -394,13 +404,15 @@ emissivity = 0.0
     }
 }
 
-/// A closed cube, every face at 400 K except one reradiating wall, emissivity `eps`.
+/// A closed cube, every face at 400 K except one reradiating wall, emissivity `eps`, solved
+/// relative to 0 K (relative to its own 400 K nothing would emit and the answer be exact).
 std::string low_emissivity_cube(double eps) {
     return fmt::format(R"([solver]
 texel_size_m = 0.25
 patch_size_m = 0.5
 adaptive = false
 converge = 1e-2
+thermal_reference = "environment"
 [[material]]
 name = "foil"
 reflectance = 0.9

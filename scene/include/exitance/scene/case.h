@@ -19,6 +19,11 @@
 namespace exitance::scene {
 
 enum class Quality { draft, normal, high };
+/// What the thermal band is solved relative to (docs/decisions/0005).
+enum class ThermalReference {
+    automatic,    ///< closed scenes: the emissivity-weighted mean T^4 of the fixed temperatures
+    environment,  ///< always environment.temperature_K (0 K unless given)
+};
 enum class EffectMode { automatic, on, off };
 
 /// Solver knobs. Values come from the quality preset unless the case (or --set) gives them.
@@ -39,6 +44,8 @@ struct SolverSettings {
     double near_factor = 100.0;
     /// Side of the gl backend's stereographic item buffer in pixels (extension).
     int item_buffer_px = 512;
+    /// The thermal band's reference temperature (extension): "auto" or "environment".
+    ThermalReference thermal_reference = ThermalReference::automatic;
     SourceLoc loc;                  ///< the [solver] table (or the file when absent)
 };
 

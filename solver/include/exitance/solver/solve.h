@@ -70,14 +70,15 @@ struct ThermalSurface {
 struct ThermalSolution {
     bool on = false;
     double environment_K = 0.0;
+    double reference_K = 0.0;          ///< what the band was solved relative to (thermal.h)
     bool closed = false;               ///< no sample ray leaves the scene (solver/enclosure.h)
     double escape_fraction = 0.0;
     std::vector<double> texel_H;       ///< irradiance per texel (W/m^2, absolute)
     std::vector<double> texel_J;       ///< radiosity per texel (W/m^2, absolute)
     std::vector<ThermalPatch> patches;
     std::vector<ThermalSurface> surfaces;
-    /// Powers in W relative to the environment (emission eps sigma (T^4 - T_env^4)); escaped is
-    /// the net power the scene sends to the environment.
+    /// Powers in W relative to reference_K (emission eps sigma (T^4 - T_ref^4)); in an open
+    /// scene (reference = environment) escaped is the net power sent to the environment.
     Energy energy;
     double net_heat_W = 0.0;           ///< sum over surfaces
     /// |sum of net heat - net power to the environment| / largest |net heat| of a surface; in a
