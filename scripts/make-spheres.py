@@ -5,7 +5,7 @@ An icosahedron subdivided `level` times, vertices pushed onto the unit sphere:
   sphere<level>_out.obj  faces counter-clockwise seen from outside (normals outward)
   sphere<level>_in.obj   the same faces reversed (normals inward, for the outer shell)
 and prints each tessellation's area as a fraction of the sphere's (4 pi), which is what the
-case READMEs quote. Usage: scripts/make-spheres.py [LEVEL ...]   (default 1 2 3)
+case READMEs quote. Usage: scripts/make-spheres.py [LEVEL ...]   (default 1 2)
 """
 import math
 import os
@@ -66,7 +66,7 @@ def write(path, verts, faces, inward):
 
 def main():
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases", "thermal")
-    for level in [int(a) for a in sys.argv[1:]] or [1, 2, 3]:
+    for level in [int(a) for a in sys.argv[1:]] or [1, 2]:
         verts, faces = icosphere(level)
         for inward in (False, True):
             write(os.path.join(here, "sphere%d_%s.obj" % (level, "in" if inward else "out")),

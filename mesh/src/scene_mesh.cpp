@@ -508,6 +508,29 @@ void steal_texels(const Face& f, std::vector<std::vector<const TexelRecord*>>& o
     }
 }
 
+/// Patch triangles smaller than a texel may own none: they occlude but do not shoot, and
+/// their area's flux leaves from a neighbour's triangle. One warning lists the worst surfaces.
+void warn_silent_triangles(SceneMesh& m, const MeshSettings& settings) {
+    std::vector<double> shooting(m.regions.size(), 0.0);
+    for (const Patch& p : m.patches) shooting[static_cast<std::size_t>(p.region)] += p.shape_area_m2;
+    std::size_t count = 0;
+    double worst = 0.0;
+    std::string worst_name;
+    for (std::size_t r = 0; r < m.regions.size(); ++r) {
+        const double missing = 1.0 - shooting[r] / m.regions[r].area_m2;
+        if (m.regions[r].back || missing < 1e-6) continue;
+        ++count;
+        if (missing > worst) worst = missing, worst_name = m.regions[r].name;
+    }
+    if (count == 0) return;
+    m.warnings.push_back(fmt::format(
+        "{} surface{} have patch triangles that own no texel and so do not shoot (worst: '{}', "
+        "{:.3g} % of its area); its flux leaves from neighbouring triangles instead. "
+        "patch_size_m = {:g} is {:.3g} texels: keep it at 3 or more",
+        count, count == 1 ? "" : "s", worst_name, 100.0 * worst, settings.patch_size_m,
+        settings.patch_size_m / settings.texel_size_m));
+}
+
 /// Rebuilds patches, the patch-major texel order and the occluders from every face's
 /// triangles; records[r] are region r's texels. Triangles that own no texel stay occluders
 /// but do not shoot (their area's texels belong to neighbours). Returns each new texel's
@@ -768,6 +791,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
         }
     }
     assemble(m, records, covers);
+    warn_silent_triangles(m, settings);
     warn_coplanar_overlaps(m, tol);
     m.bounds_min = dvec3(std::numeric_limits<double>::max());
     m.bounds_max = dvec3(-std::numeric_limits<double>::max());

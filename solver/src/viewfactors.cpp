@@ -54,8 +54,10 @@ ViewFactors view_factors(const mesh::SceneMesh& m, ShootingBackend& backend,
         // a texel along its edges, so each texel carries the triangle's area over the texels'
         // (measured on the unit cube at normal: worst error 3.1e-4 with 1 per texel).
         band.emission.assign(m.texels.size(), 0.0);
+        CompensatedSum shot;  // the triangles' area: the region's, where every one shoots
         for (const mesh::Patch& p : m.patches) {
             if (side_of[static_cast<std::size_t>(p.region)] != i) continue;
+            shot.add(p.shape_area_m2);
             for (int k = 0; k < p.texel_count; ++k) {
                 band.emission[static_cast<std::size_t>(p.first_texel + k)] = p.shape_area_m2 / p.area_m2;
             }
@@ -74,8 +76,10 @@ ViewFactors view_factors(const mesh::SceneMesh& m, ShootingBackend& backend,
         for (std::size_t t = 0; t < m.texels.size(); ++t) {
             arrived[side_of[static_cast<std::size_t>(m.texels.region[t])]].add(H[t] * m.texels.area_m2[t]);
         }
-        // What left surface i is its unit exitance over its area.
-        for (std::size_t j = 0; j < n; ++j) vf.F[i][j] = arrived[j].value() / vf.area_m2[i];
+        // What left surface i is unit exitance over its shooting triangles. A triangle smaller
+        // than a texel may own none and not shoot (mesh/ warns); the row is then that of the
+        // triangles that do, which still sums to 1 in a closed scene.
+        for (std::size_t j = 0; j < n; ++j) vf.F[i][j] = arrived[j].value() / shot.value();
     }
     return vf;
 }
