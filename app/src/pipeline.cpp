@@ -222,7 +222,9 @@ std::string thermal_stop_message(const Prepared& p, const solver::Solution& s) {
             ". The lowest emissivity with a fixed temperature is {:g} (material '{}', {}): each "
             "shot there sends {:.3g} of the flux on, so about {:.0f} passes over the {} patches "
             "(~{:.3g} shots) are needed; raise max_shots or converge",
-            low->emissivity, low->name, low->loc.str(), 1.0 - low->emissivity, passes,
+            low->emissivity, low->name,
+            (low->emissivity_loc.line > 0 ? low->emissivity_loc : low->loc).str(),
+            1.0 - low->emissivity, passes,
             p.mesh.patches.size(), passes * double(p.mesh.patches.size()));
     }
     return msg;

@@ -669,6 +669,7 @@ private:
                             reflectance_given = true;
                         } else if (k == "emissivity") {
                             m.emissivity = r_.number(v, s, k, kUnitFraction);
+                            m.emissivity_loc = r_.loc(key);
                         }
                     });
         if (!reflectance_given) {
@@ -969,6 +970,7 @@ private:
         } else {
             bc.heat_flux_W_m2 = r_.number(v, s, k);
         }
+        bc.thermal_loc = r_.loc(key);
     }
 
     void parse_face_materials(const toml::node& v, const Scope& s, const std::string& surface,
@@ -1016,6 +1018,7 @@ private:
         if (face.bc.temperature_K || face.bc.heat_flux_W_m2) {
             out.temperature_K = face.bc.temperature_K;
             out.heat_flux_W_m2 = face.bc.heat_flux_W_m2;
+            out.thermal_loc = face.bc.thermal_loc;
         }
         if (face.exitance_given) {
             out.exitance_lm_m2 = face.bc.exitance_lm_m2;

@@ -94,7 +94,7 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
             ++fixed;
         } else if (r.bc.heat_flux_W_m2) {
             ++flux;
-            if (!first_flux) first_flux = &r.bc.loc;
+            if (!first_flux) first_flux = r.bc.thermal_loc.line > 0 ? &r.bc.thermal_loc : &r.bc.loc;
         } else {
             continue;
         }

@@ -162,4 +162,94 @@ TEST_F(Cli, ValidateFailsOnAWrongExpectation) {
     EXPECT_NE(r.output.find("FAIL"), std::string::npos) << r.output;
 }
 
+std::string thermal(const std::string& name) {
+    return std::string(EXITANCE_SOURCE_DIR) + "/cases/thermal/" + name;
+}
+
+TEST_F(Cli, ThermalSolveAddsTheThermalColumnsAndSummary) {
+    const fs::path out = dir_ / "out";
+    const Result r = exitance("solve " + thermal("h1_black_parallel.toml") +
+                              " --backend cpu --quiet --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(first_line(out / "patches.csv"),
+              "patch,surface,material,area_m2,cx,cy,cz,nx,ny,nz,illuminance_lux,exitance_lm_m2,"
+              "incident_lm,absorbed_lm,temperature_K,net_heat_W,net_heat_W_m2");
+    const auto j = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(j["effects"]["thermal"]["on"], true);
+    EXPECT_NEAR(j["thermal"]["surfaces"]["hot"]["temperature_K"].get<double>(), 1000.0, 1e-9);
+    EXPECT_NEAR(j["thermal"]["surfaces"]["cold"]["net_heat_W"].get<double>(), -11330.8, 0.01 * 11330.8);
+    EXPECT_LT(j["thermal"]["balance_error"].get<double>(), 1e-3);
+    // The net heat column sums to the surfaces' (every patch row carries its share).
+    std::ifstream in(out / "patches.csv");
+    std::string line;
+    std::getline(in, line);
+    double sum = 0;
+    while (std::getline(in, line)) sum += std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+    EXPECT_NEAR(sum, j["thermal"]["surfaces"]["cold"]["net_heat_W"].get<double>() +
+                         j["thermal"]["surfaces"]["hot"]["net_heat_W"].get<double>(), 1e-6 * 56703.7);
+}
+
+TEST_F(Cli, IllPosedThermalCaseExitsTwoAndWritesNothing) {
+    const std::string c = write("closed.toml", R"([[material]]
+name = "m"
+reflectance = 0.5
+[[surface]]
+name = "room"
+box = { min = [0, 0, 0], max = [2, 2, 2] }
+material = "m"
+heat_flux_W_m2 = 10.0
+)");
+    const fs::path out = dir_ / "out";
+    const Result r = exitance("solve " + c + " --backend cpu --quiet --out " + out.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("closed.toml:8:1: error: the thermal band is ill-posed"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(exitance("check " + c).code, 2);
+}
+
+TEST_F(Cli, ThermalStopAtMaxShotsExitsThreeAndNamesTheEmissivity) {
+    const std::string c = write("foil.toml", R"([solver]
+texel_size_m = 0.25
+patch_size_m = 0.5
+adaptive = false
+thermal_reference = "environment"
+[[material]]
+name = "foil"
+reflectance = 0.9
+emissivity = 0.001
+[[surface]]
+name = "box"
+box = { min = [0, 0, 0], max = [1, 1, 1] }
+material = "foil"
+temperature_K = 400.0
+)");
+    const fs::path out = dir_ / "out";
+    const Result r = exitance("solve " + c + " --backend cpu --quiet --set solver.max_shots=100 --out " +
+                              out.string());
+    EXPECT_EQ(r.code, 3) << r.output;
+    EXPECT_NE(r.output.find("the thermal band stopped at max_shots = 100"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("(material 'foil', "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("foil.toml:9:1)"), std::string::npos) << r.output;  // its emissivity
+    const auto j = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(j["solve"]["converged"], false);
+    EXPECT_EQ(j["thermal"]["converged"], false);
+    EXPECT_NE(read(out / "patches.csv").find("400"), std::string::npos);
+    EXPECT_EQ(read(out / "patches.csv").find(",nan"), std::string::npos);
+}
+
+TEST_F(Cli, ViewfactorsWritesTheMatrix) {
+    const fs::path out = dir_ / "out";
+    const Result r = exitance("viewfactors " + thermal("viewfactors_perpendicular.toml") +
+                              " --backend cpu --quality draft --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(first_line(out / "viewfactors.csv"),
+              "surface,area_m2,floor,wall,row_sum,closure_error,reciprocity_error");
+    const auto j = nlohmann::json::parse(read(out / "viewfactors.json"));
+    EXPECT_EQ(j["surfaces"], 2);
+    EXPECT_EQ(j["closed"], false);
+    EXPECT_LT(j["max_reciprocity_error"].get<double>(), 1e-3);
+    EXPECT_EQ(exitance("viewfactors " + dir_.string() + "/missing.toml").code, 2);
+}
+
 }  // namespace

@@ -74,6 +74,7 @@ struct Material {
     bool coloured = false;            ///< given as [r, g, b] with unequal channels
     double emissivity = 0.9;          ///< thermal band, (0, 1]
     SourceLoc loc;
+    SourceLoc emissivity_loc;         ///< the emissivity key, where given
 };
 
 /// Boundary conditions of a surface (or one box face). Unset optionals mean "not given".
@@ -82,6 +83,7 @@ struct BoundaryCondition {
     std::optional<double> heat_flux_W_m2;
     double exitance_lm_m2 = 0.0;  ///< self-luminous (visible band), >= 0
     SourceLoc loc;
+    SourceLoc thermal_loc;        ///< the temperature_K or heat_flux_W_m2 key, where given
 };
 
 /// Scale, then rotate about x, y, z (degrees, in that order), then translate.
