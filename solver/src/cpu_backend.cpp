@@ -401,9 +401,11 @@ private:
         if (!opt_.shadows) return 1.0;
         const dvec3 org = o + offset_ * n;
         const auto in_front = [&](const dvec3& p) { return glm::dot(p - org, n) > 0.0; };
+        // A shooter touching the plane (sharing the receiver's edge, as adjacent walls do)
+        // does not straddle it: only a vertex clearly behind does.
         bool straddles = false;
         if (target_is_surface) {
-            for (int q = 0; q < 3; ++q) straddles |= !in_front(shooter_[q]);
+            for (int q = 0; q < 3; ++q) straddles |= glm::dot(shooter_[q] - o, n) < -offset_;
         }
         std::array<signed char, kMaxParts> seen_k{};
         int seen = 0;
