@@ -7,3 +7,7 @@ if(EXITANCE_BUILD_TESTS)
            --benchmark_filter=BM_Shot/)
   set_tests_properties(bench_smoke PROPERTIES LABELS fast)
 endif()
+
+add_executable(exitance_fit_bench fit_bench.cpp)
+target_link_libraries(exitance_fit_bench PRIVATE exitance_app benchmark::benchmark exitance_warnings)
+target_compile_definitions(exitance_fit_bench PRIVATE EXITANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

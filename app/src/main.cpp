@@ -9,12 +9,14 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include "exitance/gpu/gl_backend.h"
+#include "fit.h"
 #include "pipeline.h"
 
 namespace {
@@ -182,6 +184,31 @@ int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
     return kOk;
 }
 
+int cmd_fit(const CommonArgs& a, const std::string& out_arg, const std::string& measurements) {
+    const app::RunOptions o = run_options(a);
+    app::Prepared p = app::prepare(a.case_path, o);
+    print_warnings(p);
+    report::RunInfo info;
+    const app::FitRun r = app::fit_case(p, o, measurements, info);
+    for (const std::string& w : r.fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / p.c.name
+                                                      : std::filesystem::path(out_arg);
+    report::write_outputs(out, p.c, p.mesh, p.plan, r.solution, info);
+    report::write_file_atomic(out / "fit.json", app::fit_json(p, r).dump(2) + "\n");
+    std::printf("exitance %s: fit of '%s' on %s, %zu readings, transport %.2f s, fit %.2f s, "
+                "%d iterations\n",
+                app::kVersion, p.c.name.c_str(), info.backend.c_str(), r.fit.sensors.size(),
+                r.fit.transport_s, r.fit.fit_s, r.fit.iterations);
+    for (const calibration::FitMaterial& m : r.fit.materials) {
+        std::printf("  %-20s %s %.4f +- %.4f (initial %.4f)\n", m.name.c_str(),
+                    m.fitted ? "reflectance" : "NOT FITTED ", m.reflectance, m.std, m.initial);
+    }
+    std::printf("readings  model rms %.3g lx, mbe %.3g lx before; rms %.3g lx, mbe %.3g lx after\n",
+                r.fit.rms_before, r.fit.mbe_before, r.fit.rms_after, r.fit.mbe_after);
+    std::printf("report    %s/fit.json\n", out.string().c_str());
+    return r.solution.converged ? kOk : kNotConverged;
+}
+
 int cmd_info() {
     std::printf("exitance %s\n", app::kVersion);
     std::printf("backends\n");
@@ -240,6 +267,12 @@ int main(int argc, char** argv) {
     viewfactors->add_option("case", a.case_path, "case file (TOML)")->required();
     viewfactors->add_option("--out", out, "output folder (default out/<case name>)");
     add_common(viewfactors, true);
+    std::string measurements;
+    CLI::App* fit = cli.add_subcommand("fit", "fit material reflectances to measured illuminance");
+    fit->add_option("case", a.case_path, "case file (TOML)")->required();
+    fit->add_option("--measurements", measurements, "CSV: name,x,y,z,nx,ny,nz,lux");
+    fit->add_option("--out", out, "output folder (default out/<case name>)");
+    add_common(fit, true);
     CLI::App* info = cli.add_subcommand("info", "version and backends");
 
     try {
@@ -265,6 +298,7 @@ int main(int argc, char** argv) {
         if (*check) return cmd_check(a);
         if (*validate) return cmd_validate(cases, a);
         if (*viewfactors) return cmd_viewfactors(a, out);
+        if (*fit) return cmd_fit(a, out, measurements);
         if (*info) return cmd_info();
     } catch (const scene::InputError& e) {
         std::fprintf(stderr, "%s\n", e.what());

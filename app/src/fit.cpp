@@ -1,0 +1,106 @@
+#include "fit.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace exitance::app {
+
+FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measurements,
+                report::RunInfo& info) {
+    const auto t0 = std::chrono::steady_clock::now();
+    scene::Case& c = p.c;
+    if (!c.fit) {
+        throw scene::InputError({c.path.string(), 0, 0},
+                                "`exitance fit` needs a [fit] table naming the free materials");
+    }
+    if (!measurements.empty()) {
+        for (scene::Sensor& s : calibration::read_measurements(measurements)) {
+            for (const scene::Sensor& o : c.sensors) {
+                if (o.name == s.name) {
+                    throw scene::InputError(s.loc, fmt::format("sensor '{}' is already in the case "
+                                                               "file ({})", s.name, o.loc.str()));
+                }
+            }
+            c.sensors.push_back(std::move(s));
+        }
+    }
+    std::vector<scene::Sensor> measured;
+    for (const scene::Sensor& s : c.sensors) {
+        if (s.measured_lux) measured.push_back(s);
+    }
+    if (measured.size() < c.fit->materials.size()) {
+        throw scene::InputError(c.fit->loc,
+                                fmt::format("{} free material{} but {} measured sensor{}: give at "
+                                            "least as many readings (measured_lux or "
+                                            "--measurements) as free materials",
+                                            c.fit->materials.size(),
+                                            c.fit->materials.size() == 1 ? "" : "s",
+                                            measured.size(), measured.size() == 1 ? "" : "s"));
+    }
+    p.plan = solver::plan_effects(c, p.mesh);
+    std::string note;
+    auto backend = make_backend(c.solver, note);
+    solver::BackendOptions bo;
+    bo.shadows = p.plan.shadows.on;
+    bo.shooter_samples = c.solver.shooter_samples;
+    bo.near_factor = c.solver.near_factor;
+    const calibration::Transport t =
+        calibration::compute_transport(c, p.mesh, measured, p.plan.direct.on, *backend, bo);
+    backend.reset();
+
+    FitRun out;
+    out.fit = calibration::fit_reflectances(c, p.mesh, measured, t);
+    for (const calibration::FitMaterial& fm : out.fit.materials) {
+        scene::Material& m = c.materials[static_cast<std::size_t>(fm.material)];
+        m.reflectance_rgb = m.reflectance > 0.0 ? m.reflectance_rgb * (fm.reflectance / m.reflectance)
+                                                : glm::dvec3(fm.reflectance);
+        m.reflectance = fm.reflectance;
+    }
+    p.plan = solver::plan_effects(c, p.mesh);
+    out.solution = run(p, options, info);
+    out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+nlohmann::json fit_json(const Prepared& p, const FitRun& r) {
+    using nlohmann::json;
+    json materials = json::object();
+    for (const calibration::FitMaterial& fm : r.fit.materials) {
+        materials[fm.name] = {{"reflectance", fm.reflectance},
+                              {"std", fm.std},
+                              {"initial", fm.initial},
+                              {"fitted", fm.fitted},
+                              {"sensitivity_lux", fm.sensitivity}};
+    }
+    json sensors = json::array();
+    double ss = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < p.c.sensors.size(); ++k) {
+        const scene::Sensor& s = p.c.sensors[k];
+        if (!s.measured_lux) continue;
+        const double fitted = r.solution.sensor_lux[k];
+        sensors.push_back({{"name", s.name},
+                           {"measured_lux", *s.measured_lux},
+                           {"fitted_lux", fitted},
+                           {"residual_lux", fitted - *s.measured_lux}});
+        ss += (fitted - *s.measured_lux) * (fitted - *s.measured_lux);
+        ++n;
+    }
+    json warnings = json::array();
+    for (const std::string& w : r.fit.warnings) warnings.push_back(w);
+    return {{"materials", materials},
+            {"sensors", sensors},
+            {"rms_residual_lux", n > 0 ? std::sqrt(ss / n) : 0.0},
+            {"iterations", r.fit.iterations},
+            {"time_s", r.time_s},
+            {"model", {{"rms_before_lux", r.fit.rms_before}, {"rms_after_lux", r.fit.rms_after},
+                       {"mbe_before_lux", r.fit.mbe_before}, {"mbe_after_lux", r.fit.mbe_after},
+                       {"transport_s", r.fit.transport_s}, {"fit_s", r.fit.fit_s}}},
+            {"correlation", r.fit.correlation},
+            {"warnings", warnings}};
+}
+
+}  // namespace exitance::app
