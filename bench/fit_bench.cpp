@@ -1,6 +1,7 @@
 // `exitance fit` on the office: 4 free materials, 14 readings (cases/office/office_fit.toml
 // and measurements.csv), on the cpu reference: the transport (one shot per patch) and the
-// Ceres fit on it, at draft and normal meshes (uniform patches).
+// Ceres fit on it, at draft and normal meshes (uniform patches), on the transport mesh
+// `exitance fit` uses (texels no finer than a third of a patch).
 //
 //   exitance_fit_bench [benchmark flags]      Benchmarks: BM_FitOffice/<0 draft, 1 normal>
 
@@ -22,6 +23,7 @@ void BM_FitOffice(benchmark::State& state) {
                    {"solver.quality", state.range(0) == 0 ? "\"draft\"" : "\"normal\""},
                    {"solver.adaptive", "false"}};
     app::Prepared p = app::prepare(dir + "office_fit.toml", o);
+    p.mesh = mesh::build_scene_mesh(p.c, calibration::transport_mesh_settings(p.c.solver));
     const std::vector<scene::Sensor> readings = calibration::read_measurements(dir + "measurements.csv");
     double transport_s = 0.0, fit_s = 0.0;
     for (auto _ : state) {

@@ -41,6 +41,8 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
                                             measured.size(), measured.size() == 1 ? "" : "s"));
     }
     p.plan = solver::plan_effects(c, p.mesh);
+    const mesh::SceneMesh coarse =
+        mesh::build_scene_mesh(c, calibration::transport_mesh_settings(c.solver));
     std::string note;
     auto backend = make_backend(c.solver, note);
     solver::BackendOptions bo;
@@ -48,11 +50,11 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
     bo.shooter_samples = c.solver.shooter_samples;
     bo.near_factor = c.solver.near_factor;
     const calibration::Transport t =
-        calibration::compute_transport(c, p.mesh, measured, p.plan.direct.on, *backend, bo);
+        calibration::compute_transport(c, coarse, measured, p.plan.direct.on, *backend, bo);
     backend.reset();
 
     FitRun out;
-    out.fit = calibration::fit_reflectances(c, p.mesh, measured, t);
+    out.fit = calibration::fit_reflectances(c, coarse, measured, t);
     for (const calibration::FitMaterial& fm : out.fit.materials) {
         scene::Material& m = c.materials[static_cast<std::size_t>(fm.material)];
         m.reflectance_rgb = m.reflectance > 0.0 ? m.reflectance_rgb * (fm.reflectance / m.reflectance)

@@ -188,6 +188,13 @@ Transport compute_transport(const scene::Case& c, const mesh::SceneMesh& m,
     return t;
 }
 
+mesh::MeshSettings transport_mesh_settings(const scene::SolverSettings& s) {
+    mesh::MeshSettings ms;
+    ms.patch_size_m = s.patch_size_m;
+    ms.texel_size_m = std::max(s.texel_size_m, s.patch_size_m / 3.0);
+    return ms;
+}
+
 Eigen::VectorXd solve_exitance(const Transport& t, const Eigen::VectorXd& rho) {
     return fixed_point(t.F, rho, t.E + rho.cwiseProduct(t.D));
 }

@@ -88,6 +88,9 @@ protected:
                                          "loss_scale_lux = 20.0"))
                 .string(),
             o));
+        // The transport on the mesh `exitance fit` uses: texels a third of a patch.
+        fit_case_->mesh = mesh::build_scene_mesh(
+            fit_case_->c, calibration::transport_mesh_settings(fit_case_->c.solver));
         std::string note;
         auto b = make_backend(fit_case_->c.solver, note);
         solver::BackendOptions bo;
@@ -140,12 +143,13 @@ Prepared* Fit::fit_case_ = nullptr;
 calibration::Transport* Fit::transport_ = nullptr;
 
 TEST_F(Fit, RecoversKnownReflectancesFromNoisyReadingsWithinBounds) {
-    // Exact readings: back to within the two meshes' difference (0.4 against 0.8 m patches;
-    // 1.1e-2 on the ceiling measured. On the same mesh the fit returns them to 1e-4).
+    // Exact readings: back to within the difference between the readings' solve and the
+    // fit's transport (0.4 against 0.8 m patches, texels a third of a patch: 1.6e-2 on the
+    // ceiling measured; on the readings' own mesh the fit returns them to 1e-4).
     const calibration::FitResult exact = fit(readings(0.0));
-    EXPECT_NEAR(fitted(exact, "wall"), kWall, 0.015);
-    EXPECT_NEAR(fitted(exact, "floor"), kFloor, 0.015);
-    EXPECT_NEAR(fitted(exact, "ceiling"), kCeiling, 0.015);
+    EXPECT_NEAR(fitted(exact, "wall"), kWall, 0.02);
+    EXPECT_NEAR(fitted(exact, "floor"), kFloor, 0.02);
+    EXPECT_NEAR(fitted(exact, "ceiling"), kCeiling, 0.02);
     std::printf("fit, exact readings: wall %.4f floor %.4f ceiling %.4f, rms %.3g -> %.3g lx\n",
                 fitted(exact, "wall"), fitted(exact, "floor"), fitted(exact, "ceiling"),
                 exact.rms_before, exact.rms_after);

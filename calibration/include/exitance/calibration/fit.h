@@ -35,6 +35,13 @@ Transport compute_transport(const scene::Case& c, const mesh::SceneMesh& m,
                             solver::ShootingBackend& backend,
                             const solver::BackendOptions& options);
 
+/// The mesh the transport is computed on: the case's patches with texels no finer than a
+/// third of a patch. The fit reads patch means only, and a 3 x 3 texel grid (each texel
+/// integrated by 2 x 2 Gauss points) resolves a patch mean; a shot's cost is per texel, so
+/// at the office's normal quality (0.05 m texels, 0.5 m patches) the transport costs about
+/// a tenth as much.
+mesh::MeshSettings transport_mesh_settings(const scene::SolverSettings& s);
+
 /// Patch exitance B for the reflectances `rho` (per patch), by fixed-point iteration of
 /// B = E + diag(rho) (D + F B) (converges since rho F has spectral radius below 1).
 Eigen::VectorXd solve_exitance(const Transport& t, const Eigen::VectorXd& rho);
