@@ -33,7 +33,7 @@ void BM_FitOffice(benchmark::State& state) {
         bo.shooter_samples = p.c.solver.shooter_samples;
         const calibration::Transport t =
             calibration::compute_transport(p.c, p.mesh, readings, true, *backend, bo);
-        const calibration::FitResult r = calibration::fit_reflectances(p.c, p.mesh, readings, t);
+        const calibration::FitResult r = calibration::fit_reflectances(p.c, readings, t);
         transport_s += r.transport_s;
         fit_s += r.fit_s;
         benchmark::DoNotOptimize(r.rms_after);

@@ -54,7 +54,7 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
     backend.reset();
 
     FitRun out;
-    out.fit = calibration::fit_reflectances(c, coarse, measured, t);
+    out.fit = calibration::fit_reflectances(c, measured, t);
     for (const calibration::FitMaterial& fm : out.fit.materials) {
         scene::Material& m = c.materials[static_cast<std::size_t>(fm.material)];
         m.reflectance_rgb = m.reflectance > 0.0 ? m.reflectance_rgb * (fm.reflectance / m.reflectance)

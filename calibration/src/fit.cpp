@@ -65,7 +65,7 @@ public:
                 if (t_.material[static_cast<std::size_t>(p)] == free_[k]) rho[p] = params[k];
             }
         }
-        const Eigen::VectorXd B = fixed_point(t_.F, rho, t_.E + rho.cwiseProduct(t_.D));
+        const Eigen::VectorXd B = solve_exitance(t_, rho);
         const Eigen::VectorXd H = t_.D + t_.F * B;
         s_ = t_.Ds + t_.G * B;
         J_.resize(s_.size(), static_cast<Eigen::Index>(free_.size()));
@@ -170,19 +170,18 @@ Transport compute_transport(const scene::Case& c, const mesh::SceneMesh& m,
     backend.upload(m, recv, band, options);
     t.F.resize(N, N);
     t.G.resize(S, N);
-    std::vector<double> before(m.texels.size(), 0.0), vbefore(recv.size(), 0.0);
+    // Patch means are linear in H: a column is the difference of consecutive means.
+    Eigen::VectorXd before = Eigen::VectorXd::Zero(N), vbefore = Eigen::VectorXd::Zero(S);
     for (Eigen::Index j = 0; j < N; ++j) {
         backend.shoot_patch(static_cast<int>(j));
         ++t.shots;
         backend.read_irradiance(H, vH);
-        std::vector<double> dH(H.size());
-        for (std::size_t k = 0; k < H.size(); ++k) dH[k] = H[k] - before[k];
-        t.F.col(j) = patch_means(m, dH);
-        for (Eigen::Index s = 0; s < S; ++s) {
-            t.G(s, j) = vH[static_cast<std::size_t>(s)] - vbefore[static_cast<std::size_t>(s)];
-        }
-        before.swap(H);
-        vbefore.swap(vH);
+        Eigen::VectorXd after = patch_means(m, H);
+        Eigen::VectorXd vafter = Eigen::Map<const Eigen::VectorXd>(vH.data(), S);
+        t.F.col(j) = after - before;
+        t.G.col(j) = vafter - vbefore;
+        before.swap(after);
+        vbefore.swap(vafter);
     }
     t.time_s = seconds_since(t0);
     return t;
@@ -199,10 +198,9 @@ Eigen::VectorXd solve_exitance(const Transport& t, const Eigen::VectorXd& rho) {
     return fixed_point(t.F, rho, t.E + rho.cwiseProduct(t.D));
 }
 
-FitResult fit_reflectances(const scene::Case& c, const mesh::SceneMesh& m,
-                           const std::vector<scene::Sensor>& sensors, const Transport& t) {
+FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor>& sensors,
+                           const Transport& t) {
     const auto t0 = std::chrono::steady_clock::now();
-    (void)m;
     FitResult out;
     const scene::Fit& fit = *c.fit;
     Eigen::VectorXd rho(static_cast<Eigen::Index>(t.material.size()));

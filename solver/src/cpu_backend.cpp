@@ -19,6 +19,7 @@
 #include "exitance/solver/backend.h"
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/solve.h"
+#include "occluder_scene.h"
 
 namespace exitance::solver {
 namespace {
@@ -501,29 +502,7 @@ private:
 
     void build_embree() {
         if (scene_) rtcReleaseScene(scene_);
-        scene_ = rtcNewScene(device_);
-        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
-        rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-        const mesh::Occluders& occ = m_->occluders;
-        const std::size_t ntri = occ.region.size();
-        if (ntri > 0) {
-            RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-                geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                occ.vertices.size()));
-            for (std::size_t k = 0; k < occ.vertices.size(); ++k) {
-                v[3 * k] = occ.vertices[k].x;
-                v[3 * k + 1] = occ.vertices[k].y;
-                v[3 * k + 2] = occ.vertices[k].z;
-            }
-            auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-                geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), ntri));
-            for (std::size_t k = 0; k < 3 * ntri; ++k) idx[k] = occ.indices[k];
-            rtcCommitGeometry(geom);
-            rtcAttachGeometry(scene_, geom);
-            rtcReleaseGeometry(geom);
-        }
-        rtcCommitScene(scene_);
+        scene_ = occluder_scene(device_, m_->occluders, RTC_BUILD_QUALITY_HIGH);
     }
 
     RTCDevice device_ = nullptr;

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "exitance/solver/form_factor.h"
+#include "occluder_scene.h"
 
 namespace exitance::solver {
 namespace {
@@ -25,24 +26,7 @@ public:
     explicit EmbreeScene(const mesh::Occluders& occ) {
         device_ = rtcNewDevice("verbose=0");
         if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
-        scene_ = rtcNewScene(device_);
-        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
-        const std::size_t ntri = occ.region.size();
-        if (ntri > 0) {
-            RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), occ.vertices.size()));
-            for (std::size_t k = 0; k < occ.vertices.size(); ++k) {
-                for (int q = 0; q < 3; ++q) v[3 * k + q] = occ.vertices[k][q];
-            }
-            auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-                g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), ntri));
-            for (std::size_t k = 0; k < 3 * ntri; ++k) idx[k] = occ.indices[k];
-            rtcCommitGeometry(g);
-            rtcAttachGeometry(scene_, g);
-            rtcReleaseGeometry(g);
-        }
-        rtcCommitScene(scene_);
+        scene_ = occluder_scene(device_, occ, RTC_BUILD_QUALITY_MEDIUM);
     }
     ~EmbreeScene() {
         rtcReleaseScene(scene_);

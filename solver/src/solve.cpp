@@ -246,7 +246,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
         s.solve_s += heat.solve_s;
         thermal_results(c, m, heat.band, heat.H, th);
     }
-    // A band that did not run (or ran before a later band refined the mesh) reads as zero.
+    // The visible band, where it did not run, reads as zero (on the mesh the thermal band may
+    // have refined; a band that ran refined the mesh itself, so its texels are in order).
     if (light.H.size() != m.texels.size()) {
         light.band = visible(m);
         light.H.assign(m.texels.size(), 0.0);

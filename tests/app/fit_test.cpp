@@ -121,7 +121,7 @@ protected:
         scene::Case c = fit_case_->c;
         c.fit->loss = loss;
         c.fit->bound_hi = hi;
-        return calibration::fit_reflectances(c, fit_case_->mesh, s, *transport_);
+        return calibration::fit_reflectances(c, s, *transport_);
     }
 
     static double fitted(const calibration::FitResult& r, const std::string& name) {
@@ -196,7 +196,7 @@ TEST_F(Fit, HuberResistsABadReadingAndAnUnseenMaterialIsNotFitted) {
     scene::Case c = fit_case_->c;
     c.fit->materials.push_back("tile");
     const calibration::FitResult r =
-        calibration::fit_reflectances(c, fit_case_->mesh, readings(0.02), *transport_);
+        calibration::fit_reflectances(c, readings(0.02), *transport_);
     ASSERT_EQ(r.materials.size(), 4u);
     EXPECT_FALSE(r.materials[3].fitted);
     EXPECT_EQ(r.materials[3].reflectance, 0.5);

@@ -236,14 +236,16 @@ heat_flux_W_m2 = 200.0
     ASSERT_TRUE(r.s.thermal.on);
     EXPECT_FALSE(r.s.thermal.closed);
     const double lost = 0.6 * (emissive(350) - emissive(290));
-    // The plates do see each other a little (1e-4 of their view at 10 m): 1e-3 allows it.
-    EXPECT_NEAR(surface(r, "fixed").net_heat_W, lost, 1e-3 * lost);
-    EXPECT_NEAR(surface(r, "reradiating").temperature_K, 290.0, 1e-3 * 290.0);
-    EXPECT_NEAR(surface(r, "heated").net_heat_W, 200.0, 1e-9);
+    // The plates lie in one plane, so each sees only the environment: exact up to rounding
+    // (float on gl: about 1e-7 per operation, a few operations deep).
+    const double tol = gl() ? 1e-5 : 1e-9;
+    EXPECT_NEAR(surface(r, "fixed").net_heat_W, lost, tol * lost);
+    EXPECT_NEAR(surface(r, "reradiating").temperature_K, 290.0, tol * 290.0);
+    EXPECT_NEAR(surface(r, "heated").net_heat_W, 200.0, 1e-9);  // rho = 1, E = q: exactly
     const double t_heated = std::pow(200.0 / (0.6 * kSigma) + std::pow(290.0, 4), 0.25);
-    EXPECT_NEAR(surface(r, "heated").temperature_K, t_heated, 1e-3 * t_heated);
+    EXPECT_NEAR(surface(r, "heated").temperature_K, t_heated, tol * t_heated);
     // What leaves the scene is the net heat of all its surfaces.
-    EXPECT_LT(r.s.thermal.balance_error, 1e-3);
+    EXPECT_LT(r.s.thermal.balance_error, tol);
     EXPECT_TRUE(r.s.converged);
 }
 
@@ -339,38 +341,26 @@ material = "m"
     EXPECT_EQ(vf.surfaces[6], "plate");
     EXPECT_EQ(vf.surfaces[7], "plate:back");
     // Plate top to ceiling and plate bottom to floor: 0.5 x 0.5 squares 0.5 m below/above the
-    // middle of a unit square; both sides see the same by symmetry.
-    EXPECT_NEAR(vf.F[6][1], vf.F[7][0], 2e-3);
-    // The shadowing lets the estimate of each row drift by the visibility sampling only.
-    for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(vf.row_sum(i), 1.0, 5e-3) << vf.surfaces[i];
+    // middle of a unit square; the box is mirror-symmetric about the plate, so both sides see
+    // the same (equal to 6 digits measured on both backends).
+    EXPECT_NEAR(vf.F[6][1], vf.F[7][0], 1e-5);
+    // The shadowing lets the estimate of each row drift by the visibility sampling only:
+    // 3.6e-4 (cpu) and 4.0e-4 (gl) measured; 1e-3 is the bar.
+    double worst = 0;
+    for (std::size_t i = 0; i < 8; ++i) {
+        EXPECT_NEAR(vf.row_sum(i), 1.0, 1e-3) << vf.surfaces[i];
+        worst = std::max(worst, std::abs(vf.row_sum(i) - 1.0));
+    }
+    std::printf("two-sided plate in a box on %s: top/bottom %.6f %.6f, worst |row sum - 1| %.2e\n",
+                GetParam().c_str(), vf.F[6][1], vf.F[7][0], worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, ViewFactorExport, ::testing::Values("cpu", "gl"),
                          [](const auto& param_info) { return param_info.param; });
 
-TEST(ThermalInput, ClosedSceneWithNoFixedTemperatureIsAnErrorAtTheFlux) {
-    const testing::TempDir dir;
-    const std::string path = dir.write("closed.toml", R"([[material]]
-name = "m"
-reflectance = 0.5
-[[surface]]
-name = "room"
-box = { min = [0, 0, 0], max = [2, 2, 2] }
-material = "m"
-heat_flux_W_m2 = 0.0
-faces = { floor = { heat_flux_W_m2 = 50.0 } }
-)").string();
-    try {
-        prepare(path, {});
-        FAIL() << "expected an InputError";
-    } catch (const scene::InputError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("closed.toml:"), std::string::npos) << what;
-        EXPECT_NE(what.find("ill-posed"), std::string::npos) << what;
-        EXPECT_NE(what.find("temperature_K"), std::string::npos) << what;
-    }
-}
-
+// A closed scene with only heat fluxes is refused at the flux's line (tests/app/cli_test.cpp:
+// exit 2, nothing written; tests/solver/plan_test.cpp), emissivity 0 at its line
+// (tests/scene/case_parser_test.cpp); here what is well-posed and what converges slowly.
 TEST(ThermalInput, OpenSceneWithOnlyFluxesIsWellPosed) {
     // The environment holds the temperature an enclosure would lack.
     const testing::TempDir dir;
@@ -386,22 +376,6 @@ heat_flux_W_m2 = 100.0
     const Prepared p = prepare(path, {});
     EXPECT_TRUE(p.plan.thermal.on);
     EXPECT_FALSE(p.plan.enclosure.closed());
-}
-
-TEST(ThermalInput, EmissivityZeroIsRefusedWithTheLine) {
-    const testing::TempDir dir;
-    const std::string path = dir.write("eps0.toml", R"([[material]]
-name = "foil"
-reflectance = 0.9
-emissivity = 0.0
-)").string();
-    try {
-        prepare(path, {});
-        FAIL() << "expected an InputError";
-    } catch (const scene::InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("eps0.toml:4:"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("(0, 1]"), std::string::npos) << e.what();
-    }
 }
 
 /// A closed cube, every face at 400 K except one reradiating wall, emissivity `eps`, solved

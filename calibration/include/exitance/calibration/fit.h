@@ -72,8 +72,8 @@ struct FitResult {
 /// Ceres: the free materials' reflectances in [fit].bounds minimising the (Huber or squared)
 /// residuals fitted - measured over `sensors` (each with measured_lux), with std from
 /// ceres::Covariance (residuals scaled by the loss scale, the reading's assumed sigma).
-FitResult fit_reflectances(const scene::Case& c, const mesh::SceneMesh& m,
-                           const std::vector<scene::Sensor>& sensors, const Transport& t);
+FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor>& sensors,
+                           const Transport& t);
 
 /// Reads a measurements CSV (`name,x,y,z,nx,ny,nz,lux`, header required). Throws
 /// scene::InputError naming file:line for a bad row.
