@@ -4,7 +4,7 @@
 // bandwidth, so a shot's time can be set against the bandwidth bound of the data it touches.
 //
 //   exitance_bench [--case=cases/office/office.toml] [--quality=normal] [benchmark flags]
-//   Benchmarks: BM_Shot/<backend 0 cpu, 1 gl>/<texels>, BM_Triad.
+//   Benchmarks: BM_Shot/<backend 0 cpu, 1 gl>/<texels>/<pair culling 0 off, 1 on>, BM_Triad.
 
 #include <cmath>
 #include <cstring>
@@ -69,6 +69,7 @@ void BM_Shot(benchmark::State& state) {
     bo.shadows = p.plan.shadows.on;
     bo.shooter_samples = p.c.solver.shooter_samples;
     bo.near_factor = p.c.solver.near_factor;
+    bo.pair_culling = state.range(2) == 1;
     backend->upload(p.mesh, receivers, band, bo);
     for (const auto& l : p.c.luminaire_instances()) backend->shoot_point({l.position, l.flux_lm});
     // One warm-up shot (shader JIT on llvmpipe), then the timed ones.
@@ -101,14 +102,14 @@ void BM_Triad(benchmark::State& state) {
 
 BENCHMARK(BM_Triad)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Shot)
-    ->ArgNames({"gl", "texels"})
-    ->ArgsProduct({{0, 1}, {0}})
+    ->ArgNames({"gl", "texels", "cull"})
+    ->ArgsProduct({{0, 1}, {0}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_Shot)
     ->Name("BM_ShotScaling")
-    ->ArgNames({"gl", "texels"})
-    ->ArgsProduct({{0, 1}, {10000, 100000, 1000000}})
+    ->ArgNames({"gl", "texels", "cull"})
+    ->ArgsProduct({{0, 1}, {10000, 100000, 1000000}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

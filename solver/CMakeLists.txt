@@ -1,3 +1,7 @@
+# CGAL (and its -frounding-math) only where it is used, not on the shooting loops.
+add_library(exitance_solver_hull OBJECT src/convex_hull.cpp)
+target_link_libraries(exitance_solver_hull PRIVATE CGAL::CGAL glm::glm exitance_warnings)
+
 add_library(exitance_solver
   src/solve.cpp
   src/plan.cpp
@@ -5,9 +9,10 @@ add_library(exitance_solver
   src/enclosure.cpp
   src/thermal.cpp
   src/viewfactors.cpp
+  src/exchange.cpp
 )
 add_library(exitance::solver ALIAS exitance_solver)
 target_include_directories(exitance_solver PUBLIC include)
 target_link_libraries(exitance_solver
   PUBLIC exitance::mesh glm::glm
-  PRIVATE embree TBB::tbb fmt::fmt exitance_warnings)
+  PRIVATE exitance_solver_hull embree TBB::tbb fmt::fmt exitance_warnings)

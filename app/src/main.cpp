@@ -16,8 +16,10 @@
 #include <tbb/task_arena.h>
 
 #include "exitance/gpu/gl_backend.h"
+#include "exitance/solver/exchange.h"
 #include "fit.h"
 #include "pipeline.h"
+#include "sweep.h"
 
 namespace {
 
@@ -111,13 +113,18 @@ int cmd_check(const CommonArgs& a) {
         std::printf("  %-16s %-4s %s\n", n, d.on ? "on" : "off", d.why.c_str());
     };
     std::printf("effects\n");
-    effect("direct", p.plan.direct);
-    effect("shadows", p.plan.shadows);
-    effect("interreflection", p.plan.interreflection);
-    effect("thermal", p.plan.thermal);
+    for (const auto& [name, d] : p.plan.list()) effect(name, *d);
     std::printf("mesh      %zu surfaces, %zu regions, %zu patches, %zu texels, %.6g m2\n",
                 p.mesh.surface_names.size(), p.mesh.regions.size(), p.mesh.patches.size(),
                 p.mesh.texels.size(), p.mesh.total_area_m2);
+    const solver::ExchangeTable pairs(p.mesh);
+    if (pairs.bits().empty()) {
+        std::printf("pairs     %zu regions: past %zu the pair-culling table is not built\n",
+                    pairs.regions(), solver::ExchangeTable::kMaxRegions);
+    } else {
+        std::printf("pairs     %zu of %zu region pairs cannot exchange (culled in both backends)\n",
+                    pairs.culled_pairs(), pairs.regions() * pairs.regions());
+    }
     for (const auto& g : p.grids) {
         std::printf("grid      %s: %zu points at %.3g m\n", g.name.c_str(), g.points.size(),
                     g.spacing_m);
@@ -209,6 +216,34 @@ int cmd_fit(const CommonArgs& a, const std::string& out_arg, const std::string& 
     return r.solution.converged ? kOk : kNotConverged;
 }
 
+int cmd_sweep(const CommonArgs& a, const std::string& out_arg) {
+    const app::RunOptions o = run_options(a);
+    {
+        // Bad input is refused before the first rung runs, with nothing written.
+        const app::Prepared p = app::prepare(a.case_path, o);
+        print_warnings(p);
+    }
+    std::printf("%-38s %9s %9s %9s %5s %10s %8s %12s %12s\n", "setting", "texel_m", "patch_m",
+                "converge", "ss", "time_s", "shots", "max_rel_err", "mean_rel_err");
+    bool all_converged = true;
+    const app::Sweep sw = app::run_sweep(a.case_path, o, [&](const report::SweepRow& r) {
+        all_converged = all_converged && r.converged;
+        std::printf("%-38s %9.4g %9.4g %9.3g %5d %10.3f %8lld %12.3g %12.3g%s\n",
+                    r.setting.c_str(), r.texel_size_m, r.patch_size_m, r.converge,
+                    r.shooter_samples, r.time_s, r.shots, r.max_rel_error, r.mean_rel_error,
+                    r.reference ? "  (reference)" : r.converged ? "" : "  (max_shots)");
+        std::fflush(stdout);
+    });
+    const scene::Case c = scene::load_case(a.case_path, o.overrides);
+    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / c.name
+                                                      : std::filesystem::path(out_arg);
+    report::write_sweep(out, sw.rows, sw.title, sw.against);
+    std::printf("errors against %s; Pareto front:", sw.against.c_str());
+    for (std::size_t i : report::pareto_front(sw.rows)) std::printf(" '%s'", sw.rows[i].setting.c_str());
+    std::printf("\nreport    %s/sweep.csv, sweep.svg\n", out.string().c_str());
+    return all_converged ? kOk : kNotConverged;
+}
+
 int cmd_info() {
     std::printf("exitance %s\n", app::kVersion);
     std::printf("backends\n");
@@ -273,6 +308,11 @@ int main(int argc, char** argv) {
     fit->add_option("--measurements", measurements, "CSV: name,x,y,z,nx,ny,nz,lux");
     fit->add_option("--out", out, "output folder (default out/<case name>)");
     add_common(fit, true);
+    CLI::App* sweep = cli.add_subcommand(
+        "sweep", "run the case at a ladder of settings and plot error against time");
+    sweep->add_option("case", a.case_path, "case file (TOML)")->required();
+    sweep->add_option("--out", out, "output folder (default out/<case name>)");
+    add_common(sweep, true);
     CLI::App* info = cli.add_subcommand("info", "version and backends");
 
     try {
@@ -299,6 +339,7 @@ int main(int argc, char** argv) {
         if (*validate) return cmd_validate(cases, a);
         if (*viewfactors) return cmd_viewfactors(a, out);
         if (*fit) return cmd_fit(a, out, measurements);
+        if (*sweep) return cmd_sweep(a, out);
         if (*info) return cmd_info();
     } catch (const scene::InputError& e) {
         std::fprintf(stderr, "%s\n", e.what());

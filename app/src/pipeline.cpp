@@ -177,6 +177,7 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
             case scene::Expect::Target::energy_balance: {
                 r.expected = 0.0;
                 r.tolerance = e.rel_tol;
+                r.closure = true;
                 const auto& en = s.energy;
                 if (en.emitted_lm > 0.0 || !s.thermal.on) {
                     // Closed scene: everything emitted is absorbed or still unshot; what

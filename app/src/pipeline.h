@@ -50,6 +50,7 @@ struct CheckResult {
     std::string what;
     double expected = 0.0, got = 0.0, error = 0.0, tolerance = 0.0;
     bool pass = false;
+    bool closure = false;  ///< an energy_balance check (a closure, not a value)
     scene::SourceLoc loc;
 };
 

@@ -31,6 +31,7 @@ layout(std430, binding = 4) buffer VirtualH { float virtual_H[]; };
 layout(std430, binding = 5) readonly buffer Seen { uint seen[]; };
 layout(std430, binding = 6) readonly buffer Virtuals { Virtual virtuals[]; };
 layout(std430, binding = 9) readonly buffer Table { float table[]; };  // nC, nG, C, gamma, cd
+layout(std430, binding = 10) readonly buffer Exchange { uint exchange[]; };  // region-pair bits
 layout(binding = 0, r32f) uniform image2D u_H;
 layout(binding = 1, r32f) uniform image2D u_unshot;
 layout(binding = 2) uniform usampler2D u_item0;
@@ -61,6 +62,8 @@ uniform float u_near_factor;
 uniform float u_inv_diameter;
 uniform int u_res;
 uniform uint u_shooter;     // patch id of the shooter (its unshot is cleared)
+uniform uint u_exchange_row;  // the shooter region's first word in `exchange`
+uniform int u_exchange_on;    // 0: the table was not built, every pair is tested
 
 const vec2 kGauss = vec2(0.21132486540518713, 0.78867513459481287);
 
@@ -130,9 +133,13 @@ void main() {
     vec3 du = ch.du.xyz, dv = ch.dv.xyz;
     vec3 pos = ch.origin.xyz + tx.uv.x * du + tx.uv.y * dv;
     vec2 cell = vec2(tx.i, tx.j);
-    // Culling first: texels behind the shooter's plane, in regions the projection never drew,
-    // or hidden in the item buffer skip the form factor altogether.
-    bool behind = u_mode == 0 && dot(pos - u_centroid, u_n) <= 0.0;
+    // Culling first: texels of regions that cannot exchange with the shooter's (pair
+    // culling), behind the shooter's plane, in regions the projection never drew, or hidden
+    // in the item buffer skip the form factor altogether.
+    uint rr = ch.info.w;
+    bool paired = u_exchange_on == 0 ||
+                  ((exchange[u_exchange_row + (rr >> 5u)] >> (rr & 31u)) & 1u) != 0u;
+    bool behind = u_mode == 0 && (!paired || dot(pos - u_centroid, u_n) <= 0.0);
     bool parts = u_mode == 1 && tx.full > 0.5;  // point shots test visibility per quarter cell
     float vis = behind ? 0.0 : (parts ? 1.0 : visibility(pos, n, int(ch.info.x)));
     float irradiance = 0.0;

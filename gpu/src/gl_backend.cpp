@@ -16,6 +16,7 @@
 
 #include "egl_context.h"
 #include "exitance/gpu/gl_backend.h"
+#include "exitance/solver/exchange.h"
 #include "exitance/solver/form_factor.h"
 #include "exitance_shaders.h"
 
@@ -152,7 +153,8 @@ public:
                 throw GlError("internal: a back region does not follow its front region");
             }
             g.info[0] = static_cast<std::uint32_t>(drawn);
-            g.info[1] = g.info[2] = g.info[3] = 0;
+            g.info[1] = g.info[2] = 0;
+            g.info[3] = static_cast<std::uint32_t>(ch.region);  // its row in the exchange table
         }
         pack_charts(m, charts);
         std::vector<float> unshot(std::size_t(atlas_w_) * std::size_t(atlas_h_), 0.0f);
@@ -175,6 +177,11 @@ public:
         virtuals_buf_ = buffer(virtuals.data(), virtuals.size() * sizeof(float));
         regions_ = m.regions.size();
         seen_buf_ = buffer(nullptr, ((regions_ + 31) / 32 + 1) * sizeof(std::uint32_t));
+        exchange_ = opt_.pair_culling ? solver::ExchangeTable(m) : solver::ExchangeTable();
+        const std::uint32_t all = 0xFFFFFFFFu;
+        exchange_buf_ = exchange_.bits().empty()
+                            ? buffer(&all, sizeof all)
+                            : buffer(exchange_.bits().data(), exchange_.bits().size() * sizeof(std::uint32_t));
         result_buf_ = buffer(nullptr, sizeof(GpuResult));
         const float no_table[2] = {0.0f, 0.0f};
         table_buf_ = buffer(no_table, sizeof no_table);
@@ -501,6 +508,13 @@ private:
             glUniform3fv(glGetUniformLocation(p, "u_centroid"), 1, &c.x);
             glUniform1f(glGetUniformLocation(p, "u_area"), float(s->shape_area_m2));
             glUniform1f(glGetUniformLocation(p, "u_dB"), dB);
+            // Pair culling: the shooter's row of the exchange table (row 0 of an all-ones
+            // word with every bit set when the table was not built).
+            glUniform1ui(glGetUniformLocation(p, "u_exchange_row"),
+                         exchange_.bits().empty() ? 0u
+                                                  : static_cast<GLuint>(std::size_t(s->region) *
+                                                                        exchange_.words_per_row()));
+            glUniform1i(glGetUniformLocation(p, "u_exchange_on"), exchange_.bits().empty() ? 0 : 1);
         } else {
             glUniform1ui(glGetUniformLocation(p, "u_shooter"), 0xFFFFFFFFu);
         }
@@ -532,6 +546,7 @@ private:
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, sums_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, result_buf_);
         if (table_buf_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, table_buf_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 10, exchange_buf_);
         glBindImageTexture(0, H_tex_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32F);
         glBindImageTexture(1, unshot_tex_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32F);
         glBindTextureUnit(2, item_[0]);
@@ -587,10 +602,10 @@ private:
     void release_scene() {
         const GLuint buffers[] = {texels_buf_, charts_buf_, flux_buf_, ranges_buf_, virtual_H_buf_,
                                   virtuals_buf_, seen_buf_, sums_buf_, result_buf_, vbo_, ids_vbo_,
-                                  table_buf_};
+                                  table_buf_, exchange_buf_};
         glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
         texels_buf_ = charts_buf_ = flux_buf_ = ranges_buf_ = virtual_H_buf_ = virtuals_buf_ =
-            seen_buf_ = sums_buf_ = result_buf_ = vbo_ = ids_vbo_ = table_buf_ = 0;
+            seen_buf_ = sums_buf_ = result_buf_ = vbo_ = ids_vbo_ = table_buf_ = exchange_buf_ = 0;
         const GLuint textures[] = {H_tex_, unshot_tex_, item_[0], item_[1], depth_[0], depth_[1]};
         glDeleteTextures(static_cast<GLsizei>(std::size(textures)), textures);
         H_tex_ = unshot_tex_ = item_[0] = item_[1] = depth_[0] = depth_[1] = 0;
@@ -617,7 +632,8 @@ private:
     GLuint project_ = 0, receive_ = 0, receive_virtual_ = 0, patch_sums_ = 0, reduce_ = 0;
     GLuint texels_buf_ = 0, charts_buf_ = 0, flux_buf_ = 0, ranges_buf_ = 0, virtual_H_buf_ = 0,
            virtuals_buf_ = 0, seen_buf_ = 0, sums_buf_ = 0, result_buf_ = 0, vbo_ = 0, ids_vbo_ = 0,
-           table_buf_ = 0;
+           table_buf_ = 0, exchange_buf_ = 0;
+    solver::ExchangeTable exchange_;
     GLuint H_tex_ = 0, unshot_tex_ = 0, item_[2] = {0, 0}, depth_[2] = {0, 0}, fbo_[2] = {0, 0};
     GLuint vao_ = 0;
     GLsizei occluder_vertices_ = 0;

@@ -63,10 +63,8 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
     j["device"] = info.device;
     if (!info.backend_note.empty()) j["backend_note"] = info.backend_note;
     j["quality"] = info.quality;
-    j["effects"] = {{"direct", effect_json(plan.direct)},
-                    {"shadows", effect_json(plan.shadows)},
-                    {"interreflection", effect_json(plan.interreflection)},
-                    {"thermal", effect_json(plan.thermal)}};
+    j["effects"] = nlohmann::json::object();
+    for (const auto& [name, d] : plan.list()) j["effects"][name] = effect_json(*d);
     j["mesh"] = {{"surfaces", m.surface_names.size()},
                  {"regions", m.regions.size()},
                  {"patches", m.patches.size()},
@@ -207,10 +205,7 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
                      info.device));
     if (!info.backend_note.empty()) line("backend   " + info.backend_note);
     line("effects");
-    line(effect("direct", plan.direct));
-    line(effect("shadows", plan.shadows));
-    line(effect("interreflection", plan.interreflection));
-    line(effect("thermal", plan.thermal));
+    for (const auto& [name, d] : plan.list()) line(effect(name, *d));
     line(fmt::format("mesh      {} surfaces, {} patches, {} texels (quality {}: texel {} m, patch {} m)",
                      m.surface_names.size(), m.patches.size(), m.texels.size(), info.quality,
                      c.solver.texel_size_m, c.solver.patch_size_m));

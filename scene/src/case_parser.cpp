@@ -571,7 +571,7 @@ private:
         const toml::table& t = r_.table(node, kRoot, "effects");
         Effects& e = case_.effects;
         e.loc = r_.loc(t);
-        r_.for_each(t, s, {"direct", "shadows", "interreflection", "thermal"},
+        r_.for_each(t, s, {"direct", "shadows", "interreflection", "thermal", "colour"},
                     [&](const toml::key& key, const toml::node& v) {
                         const std::string_view k = key.str();
                         const auto mode =
@@ -582,6 +582,8 @@ private:
                             e.shadows = mode;
                         } else if (k == "interreflection") {
                             e.interreflection = mode;
+                        } else if (k == "colour") {
+                            e.colour = mode;
                         } else {
                             e.thermal = mode;
                         }

@@ -17,6 +17,7 @@
 #include <tbb/task_arena.h>
 
 #include "exitance/solver/backend.h"
+#include "exitance/solver/exchange.h"
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/solve.h"
 #include "occluder_scene.h"
@@ -99,6 +100,7 @@ public:
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = 1e-7 * diameter_;
         set_patches(mesh, band);
+        exchange_ = options.pair_culling ? ExchangeTable(mesh) : ExchangeTable();
         build_embree();
     }
 
@@ -183,9 +185,12 @@ public:
         const double nf = opt_.near_factor;
         parallel_patches([&](std::size_t q) {
             const mesh::Patch& rq = m.patches[q];
-            // Cull patches wholly behind the shooter's plane (its own region included).
+            // Cull pairs of regions that cannot exchange, then patches wholly behind the
+            // shooter's plane (its own region included).
             bool any_front = false;
-            for (const auto& v : rq.p) any_front |= glm::dot(v - s.centroid, s.normal) > offset_;
+            if (exchange_.can(s.region, rq.region)) {
+                for (const auto& v : rq.p) any_front |= glm::dot(v - s.centroid, s.normal) > offset_;
+            }
             for_texels(q, [&](std::size_t t) {
                 const dvec3& r = m.texels.position[t];
                 const bool front = any_front && glm::dot(r - s.centroid, s.normal) > offset_;
@@ -518,6 +523,7 @@ private:
     const dvec3* parts_world_ = nullptr;       ///< this shot's parts, 3 corners each
     dvec3 shooter_[3];                         ///< this shot's triangle
     double diameter_ = 1.0, offset_ = 1e-7;
+    ExchangeTable exchange_;
     StageTimes times_;
 };
 

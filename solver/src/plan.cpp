@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 
+#include "convex_hull.h"
+
 namespace exitance::solver {
 namespace {
 
@@ -20,7 +22,8 @@ EffectDecision decide(scene::EffectMode mode, bool needed, std::string why) {
 }
 
 /// Nothing can occlude when every region, luminaire and virtual receiver lies on or in front
-/// of every region's plane: a convex arrangement such as an empty box or facing plates.
+/// of every region's plane: a convex arrangement such as an empty box or facing plates. Only
+/// the convex hull's vertices (CGAL) need the test: the rest are convex combinations of them.
 bool can_occlude(const scene::Case& c, const mesh::SceneMesh& m) {
     const double eps = 1e-9 * std::max(1.0, glm::length(m.bounds_max - m.bounds_min));
     std::vector<glm::dvec3> points;
@@ -32,15 +35,15 @@ bool can_occlude(const scene::Case& c, const mesh::SceneMesh& m) {
         // normal; test the raised face corners.
         for (int r : mesh::find_regions(m, g.over)) {
             const mesh::Region& reg = m.regions[static_cast<std::size_t>(r)];
-            for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
-                if (m.occluders.region[t] != r) continue;
-                for (int q = 0; q < 3; ++q) {
-                    points.push_back(glm::dvec3(m.occluders.vertices[m.occluders.indices[3 * t + q]]) +
-                                     g.height_m * reg.normal);
+            // Its patches' corners: the back of a two-sided surface has no occluder triangles.
+            for (int k = 0; k < reg.patch_count; ++k) {
+                for (const glm::dvec3& v : m.patches[static_cast<std::size_t>(reg.first_patch + k)].p) {
+                    points.push_back(v + g.height_m * reg.normal);
                 }
             }
         }
     }
+    points = extreme_points(points);
     for (const mesh::Region& r : m.regions) {
         for (const auto& p : points) {
             if (glm::dot(p - r.origin, r.normal) < -eps) return true;
@@ -84,6 +87,19 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
         decide(c.effects.interreflection, rho_max > 0.0,
                rho_max > 0.0 ? fmt::format("max reflectance {:.3g}", rho_max)
                              : std::string("every reflectance is 0"));
+
+    // Colour: only materials some region uses count.
+    const scene::Material* coloured = nullptr;
+    for (const mesh::Region& r : m.regions) {
+        const scene::Material& mat = c.materials[static_cast<std::size_t>(r.material)];
+        if (mat.coloured && !coloured) coloured = &mat;
+    }
+    plan.colour = decide(c.effects.colour, coloured != nullptr && plan.interreflection.on,
+                         coloured ? (plan.interreflection.on
+                                         ? fmt::format("material '{}' is coloured: three channels",
+                                                       coloured->name)
+                                         : std::string("no interreflection: one channel"))
+                                  : std::string("every material is gray: one channel"));
 
     std::size_t fixed = 0, flux = 0;
     const scene::SourceLoc* first_flux = nullptr;

@@ -15,7 +15,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan& plan) {
+/// The visible band: luminous reflectance (channel < 0) or one channel of the [r, g, b] one.
+Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan& plan,
+               int channel = -1) {
     Band band;
     const std::size_t n = m.texels.size();
     band.rho.resize(n);
@@ -23,7 +25,8 @@ Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan&
     for (std::size_t t = 0; t < n; ++t) {
         const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
         const scene::Material& mat = c.materials[static_cast<std::size_t>(r.material)];
-        band.rho[t] = plan.interreflection.on ? mat.reflectance : 0.0;
+        const double rho = channel < 0 ? mat.reflectance : mat.reflectance_rgb[channel];
+        band.rho[t] = plan.interreflection.on ? rho : 0.0;
         band.emission[t] = plan.direct.on ? r.bc.exitance_lm_m2 : 0.0;
     }
     return band;
@@ -194,6 +197,55 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     return out;
 }
 
+/// Luminous weights of the R, G, B channels (SPEC: Y = 0.2126 R + 0.7152 G + 0.0722 B).
+constexpr double kLuminousWeight[3] = {0.2126, 0.7152, 0.0722};
+
+/// The visible band in three channels, each shot with the sources' luminous flux (white
+/// light), combined as Y = sum w_c X_c. What leaves is a luminous band whose reflectance per
+/// texel is the effective one, sum w_c rho_c H_c / H, so B = E + rho H and the absorbed
+/// (1 - rho) H of the gather stay exact.
+BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::SceneMesh& m,
+                           const mesh::VirtualReceivers& receivers,
+                           const std::vector<PointSource>& points, ShootingBackend& backend,
+                           const SolveOptions& options, const BackendOptions& bo, bool refine_mesh,
+                           const Progress& progress, Solution& s) {
+    BandOutcome out;
+    std::vector<double> reflected;  // sum w_c rho_c H_c per texel
+    CompensatedSum sums[4];         // emitted, absorbed, escaped, unshot
+    bool first = true;
+    for (int channel : {1, 0, 2}) {
+        const auto make = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan, channel); };
+        BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo,
+                                    refine_mesh && first, progress, s);
+        const double w = kLuminousWeight[channel];
+        if (first) {
+            out.H.assign(ch.H.size(), 0.0);
+            out.virtual_H.assign(ch.virtual_H.size(), 0.0);
+            reflected.assign(ch.H.size(), 0.0);
+        }
+        first = false;
+        for (std::size_t t = 0; t < ch.H.size(); ++t) {
+            out.H[t] += w * ch.H[t];
+            reflected[t] += w * ch.band.rho[t] * ch.H[t];
+        }
+        for (std::size_t k = 0; k < ch.virtual_H.size(); ++k) out.virtual_H[k] += w * ch.virtual_H[k];
+        sums[0].add(w * ch.energy.emitted_lm);
+        sums[1].add(w * ch.energy.absorbed_lm);
+        sums[2].add(w * ch.energy.escaped_lm);
+        sums[3].add(w * ch.energy.unshot_lm);
+        out.shots += ch.shots;
+        out.converged = out.converged && ch.converged;
+        out.unshot_fraction = std::max(out.unshot_fraction, ch.unshot_fraction);
+        out.solve_s += ch.solve_s;
+    }
+    out.energy = {sums[0].value(), sums[1].value(), sums[2].value(), sums[3].value()};
+    out.band = make_band(c, m, plan);
+    for (std::size_t t = 0; t < out.H.size(); ++t) {
+        if (out.H[t] > 0.0) out.band.rho[t] = reflected[t] / out.H[t];
+    }
+    return out;
+}
+
 }  // namespace
 
 Solution solve(const scene::Case& c, mesh::SceneMesh& m,
@@ -206,7 +258,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     bo.shadows = plan.shadows.on;
     bool refine_left = options.refine.enabled;
 
-    // The visible band runs where anything gives light.
+    // The visible band runs where anything gives light: once, or once per channel (green
+    // first, so the refinement follows the channel that weighs most).
     const auto visible = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan); };
     std::vector<PointSource> points;
     if (plan.direct.on) {
@@ -220,9 +273,13 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
         const bool any = !points.empty() ||
                          std::any_of(light.band.emission.begin(), light.band.emission.end(),
                                      [](double e) { return e > 0.0; });
-        if (any) {
+        if (any && !plan.colour.on) {
             light = shoot_band(visible, m, receivers, points, backend, options, bo, refine_left,
                                progress, s);
+            refine_left = false;
+        } else if (any) {
+            light = shoot_channels(c, plan, m, receivers, points, backend, options, bo,
+                                   refine_left, progress, s);
             refine_left = false;
         }
     }

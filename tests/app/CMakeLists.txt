@@ -1,5 +1,5 @@
 add_executable(app_test validation_test.cpp cli_test.cpp refine_test.cpp thermal_test.cpp
-  fit_test.cpp)
+  fit_test.cpp sweep_test.cpp pair_culling_test.cpp)
 target_link_libraries(app_test PRIVATE exitance_app exitance::gpu GTest::gtest GTest::gtest_main
   exitance_warnings)
 target_compile_definitions(app_test PRIVATE

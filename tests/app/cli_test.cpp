@@ -252,4 +252,57 @@ TEST_F(Cli, ViewfactorsWritesTheMatrix) {
     EXPECT_EQ(exitance("viewfactors " + dir_.string() + "/missing.toml").code, 2);
 }
 
+TEST_F(Cli, SweepWritesOneRowPerSettingAndThePlot) {
+    const fs::path out = dir_ / "out";
+    const Result r = exitance("sweep " + validation("v3_area_source.toml") + " --backend cpu --out " +
+                              out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream csv(out / "sweep.csv");
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line.rfind("setting,texel_size_m,patch_size_m,converge,time_s,shots,max_rel_error,"
+                         "mean_rel_error", 0), 0u) << line;
+    int rows = 0;
+    while (std::getline(csv, line)) ++rows;
+    EXPECT_EQ(rows, 10);  // draft to high; V3 has [[expect]], so no reference run
+    EXPECT_NE(read(out / "sweep.svg").find("<svg"), std::string::npos);
+    EXPECT_NE(r.output.find("Pareto front"), std::string::npos);
+
+    const std::string bad = write("bad.toml", "[[material]]\nname = \"m\"\nreflectance = 1.2\n");
+    const Result b = exitance("sweep " + bad + " --out " + (dir_ / "bad").string());
+    EXPECT_EQ(b.code, 2) << b.output;
+    EXPECT_NE(b.output.find(bad + ":3:15: error:"), std::string::npos) << b.output;
+    EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+TEST_F(Cli, EffectsColourIsAKeyAndReported) {
+    const fs::path out = dir_ / "out";
+    const std::string c = write("colour.toml", R"(name = "c"
+[solver]
+quality = "draft"
+converge = 1e-2
+[effects]
+colour = "off"
+[[material]]
+name = "red"
+reflectance = [0.8, 0.5, 0.2]
+[[surface]]
+name = "room"
+box = { min = [0, 0, 0], max = [2, 2, 2] }
+material = "red"
+[[luminaire]]
+name = "l"
+position = [1, 1, 1]
+flux_lm = 100
+)");
+    const Result r = exitance("solve " + c + " --backend cpu --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto j = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(j["effects"]["colour"]["on"], false);
+    EXPECT_EQ(j["effects"]["colour"]["why"], "forced off in [effects]");
+    const Result bad = exitance("check " + write("typo.toml", "[effects]\ncolor = \"on\"\n"));
+    EXPECT_EQ(bad.code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("colour"), std::string::npos) << "suggests the nearest key: " << bad.output;
+}
+
 }  // namespace

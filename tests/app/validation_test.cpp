@@ -71,6 +71,34 @@ TEST_P(Conformance, V2FurnaceMeanMatchesPhiOverAOneMinusRho) {
     }
 }
 
+TEST_P(Conformance, V2InColourIsTheLuminousSumOfThreeFurnaces) {
+    // Each channel is its own furnace: mean H_c = Phi / (A (1 - rho_c)), and Y = sum w_c H_c.
+    const double rho[3] = {0.8, 0.5, 0.2}, w[3] = {0.2126, 0.7152, 0.0722};
+    double exact = 0.0, rho_y = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        exact += w[k] * 1000.0 / (80.0 * (1.0 - rho[k]));
+        rho_y += w[k] * rho[k];
+    }
+    const CaseRun r = solve_case("validation/v2_furnace_colour.toml", GetParam());
+    ASSERT_TRUE(r.p.plan.colour.on);
+    const double mean = solver::surface_mean_lux(r.p.mesh, r.s, "room");
+    // As for the gray furnace: the converge = 1e-4 remainder of each channel.
+    EXPECT_NEAR(mean, exact, 2e-4 * exact);
+    EXPECT_LT(r.s.energy.balance_error(), gl() ? 1e-6 : 1e-12);
+    // Absorbed light is what each channel absorbs: everything emitted, less the unshot.
+    EXPECT_NEAR(r.s.energy.absorbed_lm + r.s.energy.unshot_lm, 1000.0, (gl() ? 1e-4 : 1e-9) * 1000.0);
+    std::printf("V2 colour on %s: furnace error %.2e in %lld shots\n", GetParam().c_str(),
+                (mean - exact) / exact, r.s.shots);
+    expect_all_checks_pass(r);
+    if (gl()) return;
+    // Forced to one channel, the room is a furnace of the luminous reflectance: 15 % darker.
+    const CaseRun one = solve_case("validation/v2_furnace_colour.toml", GetParam(),
+                                   {{"effects.colour", "\"off\""}});
+    ASSERT_FALSE(one.p.plan.colour.on);
+    const double gray = 1000.0 / (80.0 * (1.0 - rho_y));
+    EXPECT_NEAR(solver::surface_mean_lux(one.p.mesh, one.s, "room"), gray, 2e-4 * gray);
+}
+
 TEST_P(Conformance, V3AreaSourceToAPoint) {
     const CaseRun r = solve_case("validation/v3_area_source.toml", GetParam());
     ASSERT_EQ(r.s.sensor_lux.size(), 1u);

@@ -92,6 +92,36 @@ TEST(Plan, EffectsTableOverridesEveryAutomaticDecision) {
     EXPECT_FALSE(plan(d).shadows.on);
 }
 
+TEST(Plan, GrayMaterialsNeedOneChannelAColouredOneThree) {
+    scene::Case c = empty_room(0.5);
+    EffectPlan p = plan(c);
+    EXPECT_FALSE(p.colour.on);
+    EXPECT_EQ(p.colour.why, "every material is gray: one channel");
+
+    scene::Material red = c.materials[0];
+    red.name = "red";
+    red.reflectance_rgb = {0.6, 0.3, 0.2};
+    red.reflectance = 0.2126 * 0.6 + 0.7152 * 0.3 + 0.0722 * 0.2;
+    red.coloured = true;
+    c.materials.push_back(red);
+    EXPECT_FALSE(plan(c).colour.on) << "a coloured material no surface uses does not count";
+    c.surfaces[0].material = 1;
+    p = plan(c);
+    EXPECT_TRUE(p.colour.on);
+    EXPECT_EQ(p.colour.why, "material 'red' is coloured: three channels");
+
+    // Without interreflection the channels differ only in B = rho H: one channel gives the
+    // luminous B exactly.
+    c.effects.interreflection = scene::EffectMode::off;
+    EXPECT_FALSE(plan(c).colour.on);
+    c.effects.interreflection = scene::EffectMode::automatic;
+    c.effects.colour = scene::EffectMode::off;
+    EXPECT_EQ(plan(c).colour.why, "forced off in [effects]");
+    c.surfaces[0].material = 0;
+    c.effects.colour = scene::EffectMode::on;
+    EXPECT_TRUE(plan(c).colour.on);
+}
+
 TEST(Plan, ATemperatureOrAHeatFluxTurnsTheThermalBandOnAndProbesTheEnclosure) {
     scene::Case c = empty_room(0.5);
     c.surfaces[0].bc.temperature_K = 300.0;

@@ -59,6 +59,7 @@ struct Effects {
     EffectMode shadows = EffectMode::automatic;
     EffectMode interreflection = EffectMode::automatic;
     EffectMode thermal = EffectMode::automatic;
+    EffectMode colour = EffectMode::automatic;  ///< extension: three channels (R, G, B)
     SourceLoc loc;
 };
 

@@ -54,6 +54,7 @@ struct BackendOptions {
     bool shadows = true;         ///< visibility tests (off: nothing occludes)
     int shooter_samples = 4;     ///< visibility samples on a shooting patch (power of 4 used)
     double near_factor = 100.0;  ///< exact form factor when r < near_factor * sqrt(A_s)
+    bool pair_culling = true;    ///< skip region pairs that cannot exchange (ExchangeTable)
 };
 
 /// Flux of one shot (lm), summed in a fixed order so it does not depend on the thread count.

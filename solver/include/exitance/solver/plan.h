@@ -1,7 +1,9 @@
 #pragma once
 /// The effect planner (DESIGN.md §8): which effects a scene needs, each with a reason.
 
+#include <array>
 #include <string>
+#include <utility>
 
 #include "exitance/mesh/scene_mesh.h"
 #include "exitance/scene/case.h"
@@ -16,8 +18,20 @@ struct EffectDecision {
 
 struct EffectPlan {
     EffectDecision direct, shadows, interreflection, thermal;
+    /// Three channels (R, G, B, reported as luminous Y) where some material is coloured; one
+    /// (luminous reflectance) where every material is gray.
+    EffectDecision colour;
     /// Probed when the thermal band runs: whether radiation can leave the scene.
     Enclosure enclosure;
+
+    /// Every decision with its [effects] key, in the order reports list them.
+    [[nodiscard]] std::array<std::pair<const char*, const EffectDecision*>, 5> list() const {
+        return {{{"direct", &direct},
+                 {"shadows", &shadows},
+                 {"interreflection", &interreflection},
+                 {"thermal", &thermal},
+                 {"colour", &colour}}};
+    }
 };
 
 /// Decides each effect from the scene unless [effects] forces it. Throws scene::InputError

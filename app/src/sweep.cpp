@@ -1,0 +1,200 @@
+#include "sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace exitance::app {
+namespace {
+
+/// What a run is judged on when there are no [[expect]] values: quantities that do not depend
+/// on the mesh, in one order for every rung, each with the scale its error is relative to.
+struct Observables {
+    std::vector<double> values;
+    std::vector<double> scales;
+};
+
+/// Grid points are relative to their grid's mean (how lighting tools quote grid error), sensor
+/// and surface means to the larger of themselves and their group's mean (a dark surface is
+/// judged against the room's light level, not made infinitely sensitive), thermal net heat to
+/// the largest |net heat| and temperatures to themselves.
+Observables observe(const Prepared& p, const solver::Solution& s) {
+    Observables o;
+    enum class Floor { mean, largest };
+    auto add_group = [&](const std::vector<double>& v, Floor floor) {
+        double largest = 0.0, sum = 0.0;
+        for (double x : v) {
+            largest = std::max(largest, std::abs(x));
+            sum += std::abs(x);
+        }
+        const double f = floor == Floor::largest ? largest : sum / double(std::max<std::size_t>(v.size(), 1));
+        for (double x : v) {
+            o.values.push_back(x);
+            o.scales.push_back(std::max(std::abs(x), f));
+        }
+    };
+    for (const solver::GridResult& g : s.grids) {
+        for (double lux : g.lux) {
+            o.values.push_back(lux);
+            o.scales.push_back(std::abs(g.avg_lux));
+        }
+    }
+    add_group(s.sensor_lux, Floor::mean);
+    if (s.energy.emitted_lm > 0.0) {
+        std::vector<double> means;
+        for (const std::string& name : p.mesh.surface_names) {
+            means.push_back(solver::surface_mean_lux(p.mesh, s, name));
+        }
+        add_group(means, Floor::mean);
+    }
+    if (s.thermal.on) {
+        std::vector<double> net, temp;
+        for (const solver::ThermalSurface& t : s.thermal.surfaces) {
+            net.push_back(t.net_heat_W);
+            temp.push_back(t.temperature_K);
+        }
+        add_group(net, Floor::largest);
+        add_group(temp, Floor::mean);
+    }
+    return o;
+}
+
+/// Max and mean |error| of a run against the reference's observables.
+void compare(const Observables& run, const Observables& ref, report::SweepRow& row) {
+    double worst = 0.0, sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ref.values.size() && i < run.values.size(); ++i) {
+        if (!(ref.scales[i] > 0.0)) continue;
+        const double e = std::abs(run.values[i] - ref.values[i]) / ref.scales[i];
+        worst = std::max(worst, e);
+        sum += e;
+        ++n;
+    }
+    row.max_rel_error = worst;
+    row.mean_rel_error = n > 0 ? sum / double(n) : 0.0;
+}
+
+/// Max and mean |relative error| over the [[expect]] checks that compare a value (the energy
+/// balance is a closure, not a value to converge to). An expected 0 is measured relative to the
+/// largest expected value of the case.
+bool against_expectations(const Prepared& p, const solver::Solution& s, report::SweepRow& row) {
+    double scale = 0.0;
+    for (const scene::Expect& e : p.c.expects) {
+        if (e.target != scene::Expect::Target::energy_balance) scale = std::max(scale, std::abs(e.value));
+    }
+    // check_expectations yields one check per value expectation, in order, and one or two
+    // closure checks per energy_balance entry.
+    std::vector<double> expected;
+    for (const scene::Expect& e : p.c.expects) {
+        if (e.target != scene::Expect::Target::energy_balance) expected.push_back(e.value);
+    }
+    std::vector<double> got;
+    for (const CheckResult& r : check_expectations(p, s)) {
+        if (!r.closure) got.push_back(r.got);
+    }
+    double worst = 0.0, sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < expected.size() && i < got.size(); ++i) {
+        const double x = expected[i];
+        double err = x != 0.0 ? std::abs(got[i] - x) / std::abs(x)
+                              : (scale > 0.0 ? std::abs(got[i]) / scale : std::abs(got[i]));
+        if (!std::isfinite(err)) err = INFINITY;
+        worst = std::max(worst, err);
+        sum += err;
+        ++n;
+    }
+    row.max_rel_error = worst;
+    row.mean_rel_error = n > 0 ? sum / double(n) : 0.0;
+    return n > 0;
+}
+
+std::size_t value_checks(const scene::Case& c) {
+    return static_cast<std::size_t>(std::count_if(c.expects.begin(), c.expects.end(), [](const auto& e) {
+        return e.target != scene::Expect::Target::energy_balance;
+    }));
+}
+
+}  // namespace
+
+std::vector<SweepRung> sweep_ladder(bool with_reference) {
+    std::vector<SweepRung> l = {
+        {"draft", 2.0, 2.0, 10.0, 1, 0.3, 256},
+        {"draft+converge/10", 2.0, 2.0, 1.0, 1, 0.3, 256},
+        {"normal+converge*10", 1.0, 1.0, 10.0},
+        {"normal+1 shooter sample", 1.0, 1.0, 1.0, 1},
+        {"normal+disc kernel beyond 4 sqrt(A)", 1.0, 1.0, 1.0, 4, 0.15, 512, 4.0},
+        {"normal", 1.0, 1.0, 1.0},
+        {"normal+texels/2", 0.5, 1.0, 1.0},
+        {"normal+patches/2", 1.0, 0.5, 1.0},
+        {"normal+converge/10", 1.0, 1.0, 0.1},
+        {"high", 0.5, 0.5, 0.1, 16, 0.1, 1024},
+    };
+    if (with_reference) l.push_back({"reference", 0.25, 0.5, 0.01, 16, 0.1, 1024, 100.0, true});
+    return l;
+}
+
+Sweep run_sweep(const std::string& path, const RunOptions& options,
+                const std::function<void(const report::SweepRow&)>& on_row) {
+    // The ladder is relative to the case's own settings at quality normal (explicit keys kept),
+    // unless the command line names a quality.
+    RunOptions base_options = options;
+    const bool quality_given = std::any_of(options.overrides.begin(), options.overrides.end(),
+                                           [](const auto& o) { return o.key == "solver.quality"; });
+    if (!quality_given) base_options.overrides.insert(base_options.overrides.begin(), {"solver.quality", "normal"});
+    const scene::Case base = scene::load_case(path, base_options.overrides);
+    const bool with_expect = value_checks(base) > 0;
+
+    Sweep sweep;
+    sweep.title = fmt::format("{}: accuracy against time", base.name);
+    sweep.against = with_expect ? fmt::format("the case's [[expect]] values ({} checks)", value_checks(base))
+                                : std::string("the reference run");
+    std::vector<Observables> observed;
+    for (const SweepRung& rung : sweep_ladder(!with_expect)) {
+        RunOptions o = base_options;
+        o.progress = options.progress;
+        const scene::SolverSettings& b = base.solver;
+        auto set = [&](const char* key, const std::string& v) { o.overrides.push_back({key, v}); };
+        set("solver.texel_size_m", fmt::format("{:.17g}", b.texel_size_m * rung.texel));
+        set("solver.patch_size_m", fmt::format("{:.17g}", b.patch_size_m * rung.patch));
+        set("solver.converge", fmt::format("{:.17g}", b.converge * rung.converge));
+        set("solver.shooter_samples", std::to_string(rung.shooter_samples));
+        set("solver.refine_cv", fmt::format("{:.17g}", rung.refine_cv));
+        set("solver.item_buffer_px", std::to_string(rung.item_buffer_px));
+        set("solver.near_factor", fmt::format("{:.17g}", rung.near_factor));
+
+        const auto t0 = std::chrono::steady_clock::now();
+        Prepared p = prepare(path, o);
+        report::RunInfo info;
+        const solver::Solution s = run(p, o, info);
+        report::SweepRow row;
+        row.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        row.setting = rung.name;
+        row.reference = rung.reference;
+        row.texel_size_m = p.c.solver.texel_size_m;
+        row.patch_size_m = p.c.solver.patch_size_m;
+        row.converge = p.c.solver.converge;
+        row.shooter_samples = p.c.solver.shooter_samples;
+        row.near_factor = p.c.solver.near_factor;
+        row.shots = s.shots;
+        row.converged = s.converged;
+        row.backend = info.backend;
+        if (with_expect) {
+            against_expectations(p, s, row);
+        } else {
+            observed.push_back(observe(p, s));
+        }
+        sweep.rows.push_back(row);
+        if (on_row && with_expect) on_row(row);
+    }
+    if (!with_expect) {
+        for (std::size_t i = 0; i < sweep.rows.size(); ++i) {
+            compare(observed[i], observed.back(), sweep.rows[i]);
+            if (on_row) on_row(sweep.rows[i]);
+        }
+    }
+    return sweep;
+}
+
+}  // namespace exitance::app

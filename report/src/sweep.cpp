@@ -1,0 +1,191 @@
+/// sweep.csv and sweep.svg (SPEC.md "sweep").
+
+#include "exitance/report/sweep.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "exitance/report/report.h"
+
+namespace exitance::report {
+namespace {
+
+std::string xml_escape(const std::string& s) {
+    std::string out;
+    for (char ch : s) {
+        switch (ch) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            default: out += ch;
+        }
+    }
+    return out;
+}
+
+/// A CSV field, quoted where it holds a comma or a quote.
+std::string csv_field(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string out = "\"";
+    for (char ch : s) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return out + "\"";
+}
+
+/// A log10 axis over whole decades covering [lo, hi].
+struct LogAxis {
+    double lo_decade, hi_decade;
+    LogAxis(double lo, double hi) {
+        lo_decade = std::floor(std::log10(lo));
+        hi_decade = std::ceil(std::log10(hi));
+        if (hi_decade <= lo_decade) hi_decade = lo_decade + 1.0;
+    }
+    double fraction(double v) const {
+        return (std::log10(v) - lo_decade) / (hi_decade - lo_decade);
+    }
+};
+
+/// The smallest error a log axis shows; exact answers (error 0) are drawn on it.
+constexpr double kErrorFloor = 1e-16;
+
+double shown_error(const SweepRow& r) { return std::max(r.max_rel_error, kErrorFloor); }
+
+}  // namespace
+
+std::vector<std::size_t> pareto_front(const std::vector<SweepRow>& rows) {
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        if (!rows[i].reference) order.push_back(i);
+    }
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        if (rows[a].time_s != rows[b].time_s) return rows[a].time_s < rows[b].time_s;
+        return rows[a].max_rel_error < rows[b].max_rel_error;
+    });
+    std::vector<std::size_t> front;
+    double best = INFINITY;
+    for (std::size_t i : order) {
+        if (rows[i].max_rel_error < best) {
+            front.push_back(i);
+            best = rows[i].max_rel_error;
+        }
+    }
+    return front;
+}
+
+std::string sweep_csv(const std::vector<SweepRow>& rows) {
+    const std::vector<std::size_t> front = pareto_front(rows);
+    std::string out =
+        "setting,texel_size_m,patch_size_m,converge,time_s,shots,max_rel_error,mean_rel_error,"
+        "shooter_samples,near_factor,converged,backend,pareto\n";
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const SweepRow& r = rows[i];
+        const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
+        out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{},{:.9g},{},{},{}\n",
+                           csv_field(r.setting), r.texel_size_m, r.patch_size_m, r.converge, r.time_s,
+                           r.shots, r.max_rel_error, r.mean_rel_error, r.shooter_samples,
+                           r.near_factor, r.converged ? "true" : "false", r.backend,
+                           r.reference ? "reference" : on_front ? "true" : "false");
+    }
+    return out;
+}
+
+std::string sweep_svg(const std::vector<SweepRow>& rows, const std::string& title,
+                      const std::string& against) {
+    constexpr double W = 720, H = 480, left = 90, right = 170, top = 56, bottom = 64;
+    const double pw = W - left - right, ph = H - top - bottom;
+    double tmin = INFINITY, tmax = 0.0, emin = INFINITY, emax = 0.0;
+    for (const SweepRow& r : rows) {
+        if (r.reference) continue;
+        tmin = std::min(tmin, std::max(r.time_s, 1e-6));
+        tmax = std::max(tmax, std::max(r.time_s, 1e-6));
+        emin = std::min(emin, shown_error(r));
+        emax = std::max(emax, shown_error(r));
+    }
+    if (!(tmax > 0.0)) tmin = 1e-3, tmax = 1.0;
+    if (!(emax > 0.0)) emin = 1e-6, emax = 1.0;
+    const LogAxis tx(tmin, tmax), ey(emin, emax);
+    auto X = [&](double t) { return left + pw * tx.fraction(std::max(t, 1e-6)); };
+    auto Y = [&](double e) { return top + ph * (1.0 - ey.fraction(std::max(e, kErrorFloor))); };
+
+    std::string s = fmt::format(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" "
+        "viewBox=\"0 0 {0} {1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
+        "<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
+        "<text x=\"{2}\" y=\"22\" font-size=\"15\">{3}</text>\n"
+        "<text x=\"{2}\" y=\"40\" fill=\"#555\">max relative error against {4}; the line is the "
+        "Pareto front</text>\n"
+        "<rect x=\"{2}\" y=\"{5}\" width=\"{6}\" height=\"{7}\" fill=\"none\" stroke=\"#333\"/>\n",
+        W, H, left, xml_escape(title), xml_escape(against), top, pw, ph);
+    for (double d = tx.lo_decade; d <= tx.hi_decade + 0.5; d += 1.0) {
+        const double x = X(std::pow(10.0, d));
+        s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#ddd\"/>\n"
+                         "<text x=\"{0:.1f}\" y=\"{3}\" text-anchor=\"middle\">1e{4:.0f}</text>\n",
+                         x, top, top + ph, top + ph + 18, d);
+    }
+    for (double d = ey.lo_decade; d <= ey.hi_decade + 0.5; d += 1.0) {
+        const double y = Y(std::pow(10.0, d));
+        s += fmt::format("<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>\n"
+                         "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">1e{5:.0f}</text>\n",
+                         left, y, left + pw, left - 6, y + 4, d);
+    }
+    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">time (s)</text>\n",
+                     left + pw / 2, H - 18);
+    s += fmt::format("<text transform=\"translate(22 {}) rotate(-90)\" text-anchor=\"middle\">"
+                     "max relative error</text>\n",
+                     top + ph / 2);
+
+    const std::vector<std::size_t> front = pareto_front(rows);
+    std::string points;
+    for (std::size_t i : front) {
+        points += fmt::format("{:.1f},{:.1f} ", X(rows[i].time_s), Y(shown_error(rows[i])));
+    }
+    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\"/>\n",
+                     points);
+    std::vector<std::array<double, 3>> placed;  // x, baseline, width of each label
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const SweepRow& r = rows[i];
+        if (r.reference) continue;
+        const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
+        const double x = X(r.time_s), y = Y(shown_error(r));
+        s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\"{}/>\n", x, y,
+                         on_front ? "#c0392b" : "#2c3e50",
+                         r.converged ? "" : " fill-opacity=\"0.3\" stroke=\"#2c3e50\"");
+        // Labels step down (then up) past the ones already placed, so none overlap.
+        const std::string label = r.setting + (r.converged ? "" : " (max_shots)");
+        const double w = 6.6 * double(label.size()), h = 13.0;
+        double ly = y - 5;
+        for (int k = 1; k < 12; ++k) {
+            const bool clash = std::any_of(placed.begin(), placed.end(), [&](const auto& b) {
+                return x + 7 < b[0] + b[2] && b[0] < x + 7 + w && ly - h < b[1] && b[1] - h < ly;
+            });
+            if (!clash) break;
+            ly = y - 5 + (k % 2 == 1 ? 1.0 : -1.0) * h * double((k + 1) / 2);
+        }
+        placed.push_back({x + 7, ly, w});
+        s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", x + 7, ly, xml_escape(label));
+    }
+    double ly = top + 10;
+    for (const SweepRow& r : rows) {
+        if (!r.reference) continue;
+        s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" fill=\"#555\">reference '{}':</text>\n"
+                         "<text x=\"{}\" y=\"{:.1f}\" fill=\"#555\">{:.3g} s, {} shots</text>\n",
+                         left + pw + 10, ly, xml_escape(r.setting), left + pw + 10, ly + 16,
+                         r.time_s, r.shots);
+        ly += 40;
+    }
+    s += "</svg>\n";
+    return s;
+}
+
+void write_sweep(const std::filesystem::path& dir, const std::vector<SweepRow>& rows,
+                 const std::string& title, const std::string& against) {
+    std::filesystem::create_directories(dir);
+    write_file_atomic(dir / "sweep.csv", sweep_csv(rows));
+    write_file_atomic(dir / "sweep.svg", sweep_svg(rows, title, against));
+}
+
+}  // namespace exitance::report
