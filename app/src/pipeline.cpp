@@ -108,6 +108,7 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     solver::SolveOptions so;
     so.converge = p.c.solver.converge;
     so.max_shots = p.c.solver.max_shots;
+    so.overshoot.mode = p.c.solver.overshoot;
     so.backend.shooter_samples = p.c.solver.shooter_samples;
     so.backend.near_factor = p.c.solver.near_factor;
     so.refine.enabled = p.c.solver.adaptive;

@@ -61,53 +61,47 @@ Observables observe(const Prepared& p, const solver::Solution& s) {
     return o;
 }
 
-/// Max and mean |error| of a run against the reference's observables.
-void compare(const Observables& run, const Observables& ref, report::SweepRow& row) {
+/// The worst and the mean of a run's errors, into its row.
+struct ErrorStats {
     double worst = 0.0, sum = 0.0;
     std::size_t n = 0;
-    for (std::size_t i = 0; i < ref.values.size() && i < run.values.size(); ++i) {
-        if (!(ref.scales[i] > 0.0)) continue;
-        const double e = std::abs(run.values[i] - ref.values[i]) / ref.scales[i];
+    void add(double e) {
+        if (!std::isfinite(e)) e = INFINITY;
         worst = std::max(worst, e);
         sum += e;
         ++n;
     }
-    row.max_rel_error = worst;
-    row.mean_rel_error = n > 0 ? sum / double(n) : 0.0;
+    void write(report::SweepRow& row) const {
+        row.max_rel_error = worst;
+        row.mean_rel_error = n > 0 ? sum / double(n) : 0.0;
+    }
+};
+
+/// A run against the reference's observables.
+void compare(const Observables& run, const Observables& ref, report::SweepRow& row) {
+    ErrorStats st;
+    for (std::size_t i = 0; i < ref.values.size() && i < run.values.size(); ++i) {
+        if (ref.scales[i] > 0.0) st.add(std::abs(run.values[i] - ref.values[i]) / ref.scales[i]);
+    }
+    st.write(row);
 }
 
-/// Max and mean |relative error| over the [[expect]] checks that compare a value (the energy
-/// balance is a closure, not a value to converge to). An expected 0 is measured relative to the
-/// largest expected value of the case.
-bool against_expectations(const Prepared& p, const solver::Solution& s, report::SweepRow& row) {
+/// A run against the [[expect]] checks that compare a value (the energy balance is a
+/// closure, not a value to converge to). An expected 0 is measured relative to the largest
+/// expected value of the case.
+void against_expectations(const Prepared& p, const solver::Solution& s, report::SweepRow& row) {
+    const std::vector<CheckResult> checks = check_expectations(p, s);
     double scale = 0.0;
-    for (const scene::Expect& e : p.c.expects) {
-        if (e.target != scene::Expect::Target::energy_balance) scale = std::max(scale, std::abs(e.value));
+    for (const CheckResult& r : checks) {
+        if (!r.closure) scale = std::max(scale, std::abs(r.expected));
     }
-    // check_expectations yields one check per value expectation, in order, and one or two
-    // closure checks per energy_balance entry.
-    std::vector<double> expected;
-    for (const scene::Expect& e : p.c.expects) {
-        if (e.target != scene::Expect::Target::energy_balance) expected.push_back(e.value);
+    ErrorStats st;
+    for (const CheckResult& r : checks) {
+        if (r.closure) continue;
+        st.add(r.expected != 0.0 ? std::abs(r.got - r.expected) / std::abs(r.expected)
+                                 : std::abs(r.got) / (scale > 0.0 ? scale : 1.0));
     }
-    std::vector<double> got;
-    for (const CheckResult& r : check_expectations(p, s)) {
-        if (!r.closure) got.push_back(r.got);
-    }
-    double worst = 0.0, sum = 0.0;
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < expected.size() && i < got.size(); ++i) {
-        const double x = expected[i];
-        double err = x != 0.0 ? std::abs(got[i] - x) / std::abs(x)
-                              : (scale > 0.0 ? std::abs(got[i]) / scale : std::abs(got[i]));
-        if (!std::isfinite(err)) err = INFINITY;
-        worst = std::max(worst, err);
-        sum += err;
-        ++n;
-    }
-    row.max_rel_error = worst;
-    row.mean_rel_error = n > 0 ? sum / double(n) : 0.0;
-    return n > 0;
+    st.write(row);
 }
 
 std::size_t value_checks(const scene::Case& c) {

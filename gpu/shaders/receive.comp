@@ -62,6 +62,7 @@ uniform float u_near_factor;
 uniform float u_inv_diameter;
 uniform int u_res;
 uniform uint u_shooter;     // patch id of the shooter (its unshot is cleared)
+uniform float u_residual;   // the shooter's unshot exitance after the shot: -overshoot / area
 uniform uint u_exchange_row;  // the shooter region's first word in `exchange`
 uniform int u_exchange_on;    // 0: the table was not built, every pair is tested
 
@@ -96,7 +97,7 @@ float intensity_toward(vec3 dir) {
 }
 
 // 1 when the element at pos (normal n, region; region < 0 for virtual receivers) sees the eye.
-float visibility(vec3 pos, vec3 n, int region) {
+float visibility(vec3 pos, vec3 n, int region, float radius) {
     vec3 d = pos - u_eye;
     float dist = length(d);
     vec3 dn = d / dist;
@@ -114,7 +115,11 @@ float visibility(vec3 pos, vec3 n, int region) {
     float bias = (2.0 * pixel * dist / max(cos_r, 0.05) + 1e-4) * u_inv_diameter;
     bool own = region >= 0 && id == uint(region) + 1u;
     bool by_depth = dist * u_inv_diameter <= stored + bias;
-    bool marked = region < 0 || ((seen[uint(region) >> 5u] >> (uint(region) & 31u)) & 1u) != 0u;
+    // A region the projection drew no pixel of is hidden, unless it is too small to be sure of
+    // a pixel (under two pixels across from here): then depth alone decides.
+    bool tiny = radius < 2.0 * pixel * dist;
+    bool marked = region < 0 || tiny ||
+                  ((seen[uint(region) >> 5u] >> (uint(region) & 31u)) & 1u) != 0u;
     return (u_shadows == 0 || (marked && (own || by_depth))) ? 1.0 : 0.0;
 }
 
@@ -141,7 +146,7 @@ void main() {
                   ((exchange[u_exchange_row + (rr >> 5u)] >> (rr & 31u)) & 1u) != 0u;
     bool behind = u_mode == 0 && (!paired || dot(pos - u_centroid, u_n) <= 0.0);
     bool parts = u_mode == 1 && tx.full > 0.5;  // point shots test visibility per quarter cell
-    float vis = behind ? 0.0 : (parts ? 1.0 : visibility(pos, n, int(ch.info.x)));
+    float vis = behind ? 0.0 : (parts ? 1.0 : visibility(pos, n, int(ch.info.x), ch.origin.w));
     float irradiance = 0.0;
     if (vis == 0.0) {
         // nothing arrives
@@ -194,7 +199,7 @@ void main() {
                 for (int b = 0; b < 2; ++b) {
                     vec3 sub = corner + (0.5 * float(a)) * du + (0.5 * float(b)) * dv;
                     vec3 mid = sub + 0.25 * (du + dv);
-                    float v = visibility(mid, n, int(ch.info.x));
+                    float v = visibility(mid, n, int(ch.info.x), ch.origin.w);
                     flux += v * intensity_toward(normalize(mid - u_eye)) *
                             solid_angle_parallelogram(u_eye, sub, 0.5 * du, 0.5 * dv);
                     seen += v;
@@ -210,7 +215,8 @@ void main() {
     float dH = irradiance * vis;
     ivec2 at = ivec2(ch.info.yz + uvec2(tx.i, tx.j));
     imageStore(u_H, at, vec4(imageLoad(u_H, at).x + dH));
-    float unshot = tx.patch_id == u_shooter && u_mode == 0 ? 0.0 : imageLoad(u_unshot, at).x;
+    bool shooter = tx.patch_id == u_shooter && u_mode == 0;
+    float unshot = shooter ? u_residual : imageLoad(u_unshot, at).x;
     imageStore(u_unshot, at, vec4(unshot + rho * dH));
     flux[k] = dH * tx.area;
 }
@@ -231,7 +237,7 @@ void main() {
         irradiance = intensity_toward(-d * inversesqrt(d2)) * max(0.0, dot(n, d) * inversesqrt(d2)) / d2;
     }
     // Virtual receivers neither occlude nor appear in the item buffer: depth decides.
-    float dH = irradiance != 0.0 ? irradiance * visibility(pos + 1e-5 * n, n, -1) : 0.0;
+    float dH = irradiance != 0.0 ? irradiance * visibility(pos + 1e-5 * n, n, -1, 0.0) : 0.0;
     virtual_H[k] += dH;
 }
 #endif

@@ -144,7 +144,8 @@ public:
                 g.dv[k] = float(ch.dv[k]);
                 g.normal_rho[k] = float(r.normal[k]);
             }
-            g.origin[3] = g.du[3] = g.dv[3] = 0.0f;
+            g.origin[3] = float(region_radius(m, ch.region));
+            g.du[3] = g.dv[3] = 0.0f;
             g.normal_rho[3] = 0.0f;  // set from the band below (interreflection may be off)
             // The id this region's texels find in the item buffer: only one side of a
             // two-sided surface is drawn (mesh/ puts the front right before the back).
@@ -238,10 +239,11 @@ public:
         return {static_cast<int>(last_.max_index), double(last_.max_flux)};
     }
 
-    solver::ShotTally shoot_patch(int patch) override {
+    solver::ShotTally shoot_patch(int patch, double overshoot_lm) override {
         const mesh::Patch& s = m_->patches[static_cast<std::size_t>(patch)];
-        const double phi = patch == static_cast<int>(last_.max_index) ? double(last_.max_flux)
-                                                                      : patch_flux(patch);
+        const double phi = (patch == static_cast<int>(last_.max_index) ? double(last_.max_flux)
+                                                                       : patch_flux(patch)) +
+                           overshoot_lm;
         const vec3 n(s.normal);
         vec3 t, b;
         frame(n, t, b);
@@ -255,6 +257,7 @@ public:
         glUseProgram(p);
         set_shooter_uniforms(p, 0, eye, t, b, n, &s, dB);
         glUniform1ui(glGetUniformLocation(p, "u_shooter"), static_cast<GLuint>(patch));
+        glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
         run_receivers(p, receive_virtual_, [&](GLuint q) {
             set_shooter_uniforms(q, 0, eye, t, b, n, &s, dB);
         });
@@ -465,6 +468,28 @@ private:
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
     }
 
+    /// The radius of the sphere about a region's corner mean that holds its corners: whether
+    /// the region is big enough, seen from a shooter, to be sure to cover an item-buffer pixel.
+    static double region_radius(const mesh::SceneMesh& m, int region) {
+        const mesh::Region& r = m.regions[static_cast<std::size_t>(region)];
+        dvec3 c(0.0);
+        int n = 0;
+        for (int k = 0; k < r.patch_count; ++k) {
+            for (const dvec3& v : m.patches[static_cast<std::size_t>(r.first_patch + k)].p) {
+                c += v;
+                ++n;
+            }
+        }
+        c /= double(std::max(n, 1));
+        double radius = 0.0;
+        for (int k = 0; k < r.patch_count; ++k) {
+            for (const dvec3& v : m.patches[static_cast<std::size_t>(r.first_patch + k)].p) {
+                radius = std::max(radius, glm::length(v - c));
+            }
+        }
+        return radius;
+    }
+
     /// The source's candela table as floats: nC, nG, C angles, gamma angles, cd (c-major).
     void upload_table(const solver::PointSource& src) {
         std::vector<float> t{0.0f, 0.0f};
@@ -662,7 +687,9 @@ public:
     }
     solver::ShotTally shoot_point(const solver::PointSource& s) override { return backend_->shoot_point(s); }
     std::pair<int, double> select_shooter() override { return backend_->select_shooter(); }
-    solver::ShotTally shoot_patch(int p) override { return backend_->shoot_patch(p); }
+    solver::ShotTally shoot_patch(int p, double overshoot_lm) override {
+        return backend_->shoot_patch(p, overshoot_lm);
+    }
     [[nodiscard]] double unshot_lm() override { return backend_->unshot_lm(); }
     [[nodiscard]] double unshot_magnitude_lm() override { return backend_->unshot_magnitude_lm(); }
     void repatch(const mesh::SceneMesh& m, const solver::Band& b,

@@ -83,7 +83,8 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                   {"unshot_fraction", s.unshot_fraction},
                   {"converge", c.solver.converge},
                   {"max_shots", c.solver.max_shots},
-                  {"shooter_samples", c.solver.shooter_samples}};
+                  {"shooter_samples", c.solver.shooter_samples},
+                  {"overshoot", s.overshoot}};
     j["energy"] = {{"emitted_lm", s.energy.emitted_lm},
                    {"absorbed_lm", s.energy.absorbed_lm},
                    {"escaped_lm", s.energy.escaped_lm},
@@ -129,6 +130,7 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                         {"shots", th.shots},
                         {"converged", th.converged},
                         {"unshot_fraction", th.unshot_fraction},
+                        {"overshoot", th.overshoot},
                         {"solve_s", th.solve_s}};
     }
     return j;
@@ -212,6 +214,8 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
     line(fmt::format("solve     {} shots, {}, unshot {:.3g} % of emitted (converge {:.3g} %)",
                      s.shots, s.converged ? "converged" : "NOT converged (max_shots reached)",
                      100.0 * s.unshot_fraction, 100.0 * c.solver.converge));
+    if (!s.overshoot.empty()) line("overshoot " + s.overshoot);
+    if (s.thermal.on && !s.thermal.overshoot.empty()) line("overshoot (thermal) " + s.thermal.overshoot);
     line(fmt::format("energy    emitted {:.6g} lm, absorbed {:.6g} lm, escaped {:.4g} lm, unshot "
                      "{:.4g} lm, balance error {:.2g}",
                      s.energy.emitted_lm, s.energy.absorbed_lm, s.energy.escaped_lm,

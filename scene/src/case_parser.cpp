@@ -499,13 +499,14 @@ private:
         std::optional<double> near_factor, refine_cv;
         std::optional<int> item_buffer_px;
         std::optional<ThermalReference> thermal_reference;
+        std::optional<EffectMode> overshoot;
         const toml::node* texel_node = nullptr;
         const toml::node* patch_node = nullptr;
         r_.for_each(
             t, s,
             {"backend", "quality", "texel_size_m", "patch_size_m", "adaptive", "converge",
              "max_shots", "shooter_samples", "near_factor", "item_buffer_px", "refine_cv",
-             "thermal_reference"},
+             "thermal_reference", "overshoot"},
             [&](const toml::key& key, const toml::node& v) {
                 const std::string_view k = key.str();
                 if (k == "backend") {
@@ -531,6 +532,8 @@ private:
                     refine_cv = r_.number(v, s, k, kPositive);
                 } else if (k == "item_buffer_px") {
                     item_buffer_px = static_cast<int>(r_.integer(v, s, k, 16, 8192));
+                } else if (k == "overshoot") {
+                    overshoot = static_cast<EffectMode>(r_.choice(v, s, k, {"auto", "on", "off"}));
                 } else if (k == "thermal_reference") {
                     thermal_reference =
                         static_cast<ThermalReference>(r_.choice(v, s, k, {"auto", "environment"}));
@@ -551,6 +554,7 @@ private:
         out.item_buffer_px = item_buffer_px.value_or(out.item_buffer_px);
         out.refine_cv = refine_cv.value_or(out.refine_cv);
         out.thermal_reference = thermal_reference.value_or(out.thermal_reference);
+        out.overshoot = overshoot.value_or(out.overshoot);
         out.loc = r_.loc(t);
         if (out.texel_size_m > out.patch_size_m) {
             const auto origin = [&](bool given) {

@@ -172,14 +172,15 @@ public:
         return {best, flux};
     }
 
-    ShotTally shoot_patch(int patch) override {
+    ShotTally shoot_patch(int patch, double overshoot_lm) override {
         const mesh::SceneMesh& m = *m_;
         const mesh::Patch& s = m.patches[static_cast<std::size_t>(patch)];
-        const double phi = patch_unshot_[static_cast<std::size_t>(patch)];
+        const double phi = patch_unshot_[static_cast<std::size_t>(patch)] + overshoot_lm;
         // The patch's flux leaves its triangle: exitance over the triangle's own area.
         const double dB = phi / s.shape_area_m2;
-        for_texels(static_cast<std::size_t>(patch), [&](std::size_t t) { unshot_B_[t] = 0.0; });
-        patch_unshot_[static_cast<std::size_t>(patch)] = 0.0;
+        const double residual = -overshoot_lm / s.area_m2;
+        for_texels(static_cast<std::size_t>(patch), [&](std::size_t t) { unshot_B_[t] = residual; });
+        patch_unshot_[static_cast<std::size_t>(patch)] = -overshoot_lm;
 
         auto t0 = std::chrono::steady_clock::now();
         const double nf = opt_.near_factor;

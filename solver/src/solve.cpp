@@ -1,12 +1,16 @@
 /// The progressive loop and the reduction of backend results into what reports need.
 
 #include "exitance/solver/solve.h"
+#include "exitance/solver/enclosure.h"
 #include "exitance/solver/thermal.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
 
 namespace exitance::solver {
 namespace {
@@ -115,7 +119,45 @@ struct BandOutcome {
     bool converged = true;
     double unshot_fraction = 0.0;    ///< sum |unshot| / sum |emitted|
     double solve_s = 0.0;
+    std::string overshoot;           ///< whether it overshot, and why
 };
+
+/// Whether a band overshoots, and by how much.
+struct Overshoot {
+    bool on = false;
+    double stays = 0.0;  ///< rho_mean (1 - e): the spectral radius estimate of rho F
+    double omega = 1.0;  ///< each shot sends omega times the patch's unshot flux
+    std::string why;
+};
+
+Overshoot plan_overshoot(const OvershootOptions& o, const mesh::SceneMesh& m, const Band& band,
+                         const std::function<double()>& escape_fraction) {
+    Overshoot ov;
+    CompensatedSum area, rho_area;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        area.add(m.texels.area_m2[t]);
+        rho_area.add(band.rho[t] * m.texels.area_m2[t]);
+    }
+    const double rho_mean = area.value() > 0.0 ? rho_area.value() / area.value() : 0.0;
+    if (o.mode == scene::EffectMode::off) {
+        ov.why = "off: forced off in [solver]";
+        return ov;
+    }
+    if (o.mode == scene::EffectMode::automatic && rho_mean < o.auto_threshold) {
+        ov.why = fmt::format("off: mean reflectance {:.3g} < {:g}", rho_mean, o.auto_threshold);
+        return ov;
+    }
+    const double e = escape_fraction();
+    ov.stays = std::min(rho_mean * (1.0 - e), 1.0);
+    ov.on = o.mode == scene::EffectMode::on || ov.stays >= o.auto_threshold;
+    // The optimal SOR factor for an iteration whose spectral radius is `stays`.
+    ov.omega = ov.on ? 2.0 / (1.0 + std::sqrt(1.0 - ov.stays * ov.stays)) : 1.0;
+    ov.why = fmt::format("{}: omega {:.3g}; {:.3g} of reflected light stays (mean reflectance "
+                         "{:.3g}, {:.3g} % escapes){}",
+                         ov.on ? "on" : "off", ov.omega, ov.stays, rho_mean, 100.0 * e,
+                         o.mode == scene::EffectMode::on ? ", forced on in [solver]" : "");
+    return ov;
+}
 
 /// One band through the shooting loop: its point sources first, then the patch with the
 /// largest unshot flux in magnitude until the sum of |unshot| is at most converge times the
@@ -125,10 +167,13 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
                        const mesh::VirtualReceivers& receivers,
                        const std::vector<PointSource>& points, ShootingBackend& backend,
                        const SolveOptions& options, const BackendOptions& bo, bool refine_mesh,
-                       const Progress& progress, Solution& s) {
+                       const std::function<double()>& escape_fraction, const Progress& progress,
+                       Solution& s) {
     BandOutcome out;
     out.band = make(m);
     backend.upload(m, receivers, out.band, bo);
+    const Overshoot ov = plan_overshoot(options.overshoot, m, out.band, escape_fraction);
+    out.overshoot = ov.why;
     CompensatedSum emitted, gross, absorbed, escaped;
     for (std::size_t t = 0; t < m.texels.size(); ++t) {
         const double e = out.band.emission[t] * m.texels.area_m2[t];
@@ -183,7 +228,8 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         if (refine_mesh && checkpoints_done == 1 && unshot <= 10.0 * target) checkpoint(false);
         const auto [patch, flux] = backend.select_shooter();
         if (patch < 0 || flux == 0.0) break;
-        tally(backend.shoot_patch(patch));
+        // Over-relaxation: omega times the unshot flux leaves, (1 - omega) of it stays behind.
+        tally(backend.shoot_patch(patch, ov.on ? (ov.omega - 1.0) * flux : 0.0));
         unshot = backend.unshot_magnitude_lm();
         if (progress && s.shots % 16 == 0 && !progress(s.shots, total > 0 ? unshot / total : 0.0)) {
             break;
@@ -208,6 +254,7 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
                            const mesh::VirtualReceivers& receivers,
                            const std::vector<PointSource>& points, ShootingBackend& backend,
                            const SolveOptions& options, const BackendOptions& bo, bool refine_mesh,
+                           const std::function<double()>& escape_fraction,
                            const Progress& progress, Solution& s) {
     BandOutcome out;
     std::vector<double> reflected;  // sum w_c rho_c H_c per texel
@@ -216,7 +263,8 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
     for (int channel : {1, 0, 2}) {
         const auto make = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan, channel); };
         BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo,
-                                    refine_mesh && first, progress, s);
+                                    refine_mesh && first, escape_fraction, progress, s);
+        if (first) out.overshoot = ch.overshoot;
         const double w = kLuminousWeight[channel];
         if (first) {
             out.H.assign(ch.H.size(), 0.0);
@@ -258,6 +306,15 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     bo.shadows = plan.shadows.on;
     bool refine_left = options.refine.enabled;
 
+    // Overshooting needs the fraction of light that escapes: probed once, only when asked.
+    std::optional<double> escape;
+    const std::function<double()> escape_fraction = [&] {
+        if (!escape) {
+            escape = plan.thermal.on ? plan.enclosure.escape_fraction()
+                                     : probe_enclosure(m).escape_fraction();
+        }
+        return *escape;
+    };
     // The visible band runs where anything gives light: once, or once per channel (green
     // first, so the refinement follows the channel that weighs most).
     const auto visible = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan); };
@@ -275,11 +332,11 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
                                      [](double e) { return e > 0.0; });
         if (any && !plan.colour.on) {
             light = shoot_band(visible, m, receivers, points, backend, options, bo, refine_left,
-                               progress, s);
+                               escape_fraction, progress, s);
             refine_left = false;
         } else if (any) {
             light = shoot_channels(c, plan, m, receivers, points, backend, options, bo,
-                                   refine_left, progress, s);
+                                   refine_left, escape_fraction, progress, s);
             refine_left = false;
         }
     }
@@ -289,7 +346,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
             return make_thermal_band(c, mm, reference);
         };
         BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, refine_left,
-                                      progress, s);
+                                      escape_fraction, progress, s);
+        s.thermal.overshoot = heat.overshoot;
         ThermalSolution& th = s.thermal;
         th.on = true;
         th.closed = plan.enclosure.closed();
@@ -313,6 +371,7 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     const Band& band = light.band;
     s.solve_s += light.solve_s;
     s.visible_converged = light.converged;
+    s.overshoot = light.overshoot;
     s.converged = light.converged && s.thermal.converged;
     s.energy = light.energy;
     s.unshot_fraction = light.unshot_fraction;

@@ -85,8 +85,9 @@ TEST_P(Conformance, V2InColourIsTheLuminousSumOfThreeFurnaces) {
     // As for the gray furnace: the converge = 1e-4 remainder of each channel.
     EXPECT_NEAR(mean, exact, 2e-4 * exact);
     EXPECT_LT(r.s.energy.balance_error(), gl() ? 1e-6 : 1e-12);
-    // Absorbed light is what each channel absorbs: everything emitted, less the unshot.
-    EXPECT_NEAR(r.s.energy.absorbed_lm + r.s.energy.unshot_lm, 1000.0, (gl() ? 1e-4 : 1e-9) * 1000.0);
+    // What escapes the closed room is quadrature error: the gray furnaces lose 2e-6 (cpu) to
+    // 1.3e-5 (gl) of the emitted flux; three channels must not lose more.
+    EXPECT_LT(r.s.energy.escaped_lm / r.s.energy.emitted_lm, 3e-5);
     std::printf("V2 colour on %s: furnace error %.2e in %lld shots\n", GetParam().c_str(),
                 (mean - exact) / exact, r.s.shots);
     expect_all_checks_pass(r);

@@ -46,6 +46,9 @@ struct SolverSettings {
     int item_buffer_px = 512;
     /// The thermal band's reference temperature (extension): "auto" or "environment".
     ThermalReference thermal_reference = ThermalReference::automatic;
+    /// Overshooting (extension): "auto" turns it on where at least 75 % of reflected light
+    /// stays in the scene (mean reflectance times the fraction that does not escape).
+    EffectMode overshoot = EffectMode::automatic;
     SourceLoc loc;                  ///< the [solver] table (or the file when absent)
 };
 

@@ -85,6 +85,7 @@ struct ThermalSolution {
     /// closed scene what escaped is discretisation error, so there it counts against it.
     double balance_error = 0.0;
     long long shots = 0;
+    std::string overshoot;  ///< "on: ..." or "off: ..." with the reason (SolveOptions::overshoot)
     bool converged = true;
     double unshot_fraction = 0.0;      ///< sum |unshot| / sum |emitted|
     double solve_s = 0.0;
@@ -98,6 +99,7 @@ struct Solution {
     std::vector<double> sensor_lux;     ///< Case::sensors order
     Energy energy;
     long long shots = 0;
+    std::string overshoot;              ///< the visible band's, as ThermalSolution::overshoot
     bool converged = false;
     double unshot_fraction = 0.0;       ///< unshot / emitted at the end
     double patch_density_cv_p95 = 0.0;
@@ -122,8 +124,20 @@ struct RefineOptions {
     int max_rounds = 8;        ///< split rounds per checkpoint
 };
 
+/// Overshooting (over-relaxed shooting): each shot sends omega times the patch's unshot flux
+/// and leaves (1 - omega) of it, negative, behind. With s = rho_mean (1 - e) (e the fraction
+/// of light that escapes) as the spectral radius of rho F, omega = 2 / (1 + sqrt(1 - s^2)),
+/// the optimal SOR factor. The area-weighted system is symmetric positive definite, so any
+/// omega in (0, 2) converges to the same fixed point; in a room that keeps most of its light
+/// the passes needed fall from ~ln(converge) / ln(s) toward ~ln(converge) / ln(omega - 1).
+struct OvershootOptions {
+    scene::EffectMode mode = scene::EffectMode::automatic;
+    double auto_threshold = 0.75;  ///< auto: on where rho_mean (1 - e) is at least this
+};
+
 struct SolveOptions {
     double converge = 1e-3;
+    OvershootOptions overshoot;
     long long max_shots = 200000;
     BackendOptions backend;
     RefineOptions refine;
