@@ -140,6 +140,8 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
         CheckResult r;
         r.loc = e.loc;
         r.expected = e.value;
+        r.rel_tol = e.rel_tol;
+        r.abs_tol = e.abs_tol;
         switch (e.target) {
             case scene::Expect::Target::sensor: {
                 r.what = fmt::format("sensor {} lux", e.name);

@@ -49,6 +49,7 @@ struct BackendError : std::runtime_error {
 struct CheckResult {
     std::string what;
     double expected = 0.0, got = 0.0, error = 0.0, tolerance = 0.0;
+    double rel_tol = 0.0, abs_tol = 0.0;  ///< as the [[expect]] entry gave them
     bool pass = false;
     bool closure = false;  ///< an energy_balance check (a closure, not a value)
     scene::SourceLoc loc;

@@ -87,8 +87,9 @@ void compare(const Observables& run, const Observables& ref, report::SweepRow& r
 }
 
 /// A run against the [[expect]] checks that compare a value (the energy balance is a
-/// closure, not a value to converge to). An expected 0 is measured relative to the largest
-/// expected value of the case.
+/// closure, not a value to converge to). An expected 0 is measured relative to the value the
+/// check's own tolerances imply, abs_tol / rel_tol (H6: 35.4 W/m2 at 1 % is sigma T^4), or,
+/// without an abs_tol, to the largest expected value of the case.
 void against_expectations(const Prepared& p, const solver::Solution& s, report::SweepRow& row) {
     const std::vector<CheckResult> checks = check_expectations(p, s);
     double scale = 0.0;
@@ -98,8 +99,11 @@ void against_expectations(const Prepared& p, const solver::Solution& s, report::
     ErrorStats st;
     for (const CheckResult& r : checks) {
         if (r.closure) continue;
+        const double zero_scale = r.abs_tol > 0.0 && r.rel_tol > 0.0 ? r.abs_tol / r.rel_tol
+                                  : scale > 0.0                     ? scale
+                                                                    : 1.0;
         st.add(r.expected != 0.0 ? std::abs(r.got - r.expected) / std::abs(r.expected)
-                                 : std::abs(r.got) / (scale > 0.0 ? scale : 1.0));
+                                 : std::abs(r.got) / zero_scale);
     }
     st.write(row);
 }
