@@ -67,7 +67,7 @@ TEST_P(PairCulling, SkippingPairsThatCannotExchangeChangesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, PairCulling, ::testing::Values("cpu", "gl"),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
 }  // namespace exitance

@@ -110,7 +110,7 @@ TEST_P(Stability, AnEmissivityTwoPercentEnclosureBalancesItsHeat) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Stability, ::testing::Values("cpu", "gl"),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& param_info) { return param_info.param; });
 
 }  // namespace
 }  // namespace exitance
