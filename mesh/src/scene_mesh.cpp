@@ -675,7 +675,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
 
     // Plane frames, 2-D boundaries and chart sizes; validate before anything large is
     // allocated.
-    std::int64_t cells = 0;
+    double cells = 0.0;
     m.faces.resize(inputs.size());
     for (std::size_t k = 0; k < inputs.size(); ++k) {
         FaceInput& in = inputs[k];
@@ -711,19 +711,27 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
         }
         const dvec2 ext = hi - lo;
         const double h = settings.texel_size_m;
-        face.nu = std::max(1, static_cast<int>(std::ceil(ext.x / h - 1e-9)));
-        face.nv = std::max(1, static_cast<int>(std::ceil(ext.y / h - 1e-9)));
+        // Counted in double: a texel size 1e-300 of the scene must be refused, not wrap an int.
+        const double nu = std::max(1.0, std::ceil(ext.x / h - 1e-9));
+        const double nv = std::max(1.0, std::ceil(ext.y / h - 1e-9));
+        cells += nu * nv * (in.two_sided ? 2.0 : 1.0);
+        if (!(cells <= double(std::numeric_limits<int>::max()))) continue;  // refused below
+        face.nu = static_cast<int>(nu);
+        face.nv = static_cast<int>(nv);
         face.lo = lo;
         face.cell = {ext.x / face.nu, ext.y / face.nv};
-        cells += std::int64_t(face.nu) * face.nv * (in.two_sided ? 2 : 1);
     }
     const std::int64_t limit = settings.max_texels > 0 ? settings.max_texels : default_texel_limit();
-    if (cells > limit) {
+    if (!(cells <= double(limit))) {
         throw scene::InputError(
             c.solver.loc,
-            fmt::format("texel_size_m = {} needs up to {} texels, more than the {} this machine's "
+            fmt::format("texel_size_m = {} needs {} texels, more than the {} this machine's "
                         "memory allows; raise texel_size_m",
-                        settings.texel_size_m, cells, limit));
+                        settings.texel_size_m,
+                        cells < 1e18          ? fmt::format("up to {:.0f}", cells)
+                        : std::isfinite(cells) ? fmt::format("up to {:.3g}", cells)
+                                               : std::string("more than 1e308"),
+                        limit));
     }
 
     for (Face& f : m.faces) {

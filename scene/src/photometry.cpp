@@ -24,6 +24,17 @@
 namespace exitance::scene {
 namespace {
 
+/// A token from the file as an error message may quote it: bytes that are not printable
+/// ASCII as \xNN, and at most 40 of them (a binary file is not text to echo).
+std::string printable_token(std::string_view token) {
+    std::string out;
+    for (std::size_t k = 0; k < token.size() && k < 40; ++k) {
+        const auto ch = static_cast<unsigned char>(token[k]);
+        out += ch >= 0x20 && ch < 0x7f ? std::string(1, char(ch)) : fmt::format("\\x{:02x}", ch);
+    }
+    return token.size() > 40 ? out + "..." : out;
+}
+
 namespace fs = std::filesystem;
 using detail::format_number;
 
@@ -260,9 +271,9 @@ public:
         }
         const Token& t = tokens_[next_++];
         const std::optional<double> x = parse_double(t.text);
-        if (!x) fail(t.line, fmt::format("expected {}, got '{}'", what, t.text));
+        if (!x) fail(t.line, fmt::format("expected {}, got '{}'", what, printable_token(t.text)));
         if (!std::isfinite(*x)) {
-            fail(t.line, fmt::format("{} must be a finite number, got '{}'", what, t.text));
+            fail(t.line, fmt::format("{} must be a finite number, got '{}'", what, printable_token(t.text)));
         }
         line_ = t.line;
         return *x;
@@ -502,9 +513,9 @@ public:
         // Some writers use a decimal comma; a line holds one value, so it cannot be a separator.
         std::replace(s.begin(), s.end(), ',', '.');
         const std::optional<double> x = parse_double(s);
-        if (!x) fail(line(), fmt::format("expected {}, got '{}'", what, s));
+        if (!x) fail(line(), fmt::format("expected {}, got '{}'", what, printable_token(s)));
         if (!std::isfinite(*x)) {
-            fail(line(), fmt::format("{} must be a finite number, got '{}'", what, s));
+            fail(line(), fmt::format("{} must be a finite number, got '{}'", what, printable_token(s)));
         }
         return *x;
     }

@@ -3,6 +3,8 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -303,6 +305,37 @@ flux_lm = 100
     const Result bad = exitance("check " + write("typo.toml", "[effects]\ncolor = \"on\"\n"));
     EXPECT_EQ(bad.code, 2) << bad.output;
     EXPECT_NE(bad.output.find("colour"), std::string::npos) << "suggests the nearest key: " << bad.output;
+}
+
+TEST_F(Cli, EveryFileOfTheBadInputCorpusExitsTwoWithFileAndLine) {
+    // tests/data/bad/README.md lists what each case gets wrong.
+    const fs::path corpus = fs::path(EXITANCE_SOURCE_DIR) / "tests/data/bad";
+    int cases = 0;
+    for (const auto& entry : fs::directory_iterator(corpus)) {
+        if (entry.path().extension() != ".toml") continue;
+        ++cases;
+        const fs::path out = dir_ / entry.path().stem();
+        const Result r = exitance("solve " + entry.path().string() + " --backend cpu --quiet --out " +
+                                  out.string());
+        const std::string name = entry.path().filename().string();
+        EXPECT_EQ(r.code, 2) << name << ": " << r.output;
+        EXPECT_FALSE(fs::exists(out)) << name << ": something was written";
+        // The first line names a file and a line: "path:LINE[:COL]: error: ...".
+        const std::string first = r.output.substr(0, r.output.find('\n'));
+        const auto at = first.find(": error: ");
+        ASSERT_NE(at, std::string::npos) << name << ": " << first;
+        const std::string where = first.substr(0, at);
+        const auto colon = where.find(':');
+        ASSERT_NE(colon, std::string::npos) << name << ": " << first;
+        EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(where[colon + 1]))) << name << ": " << first;
+        // No control characters: a binary file's bytes are not echoed raw.
+        const bool clean = std::all_of(r.output.begin(), r.output.end(), [](char ch) {
+            const auto u = static_cast<unsigned char>(ch);
+            return u == '\n' || (u >= 0x20 && u != 0x7f);
+        });
+        EXPECT_TRUE(clean) << name << ": " << r.output;
+    }
+    EXPECT_EQ(cases, 16);
 }
 
 }  // namespace
