@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <unistd.h>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -218,15 +219,13 @@ int cmd_fit(const CommonArgs& a, const std::string& out_arg, const std::string& 
 
 int cmd_sweep(const CommonArgs& a, const std::string& out_arg) {
     const app::RunOptions o = run_options(a);
-    {
-        // Bad input is refused before the first rung runs, with nothing written.
-        const app::Prepared p = app::prepare(a.case_path, o);
-        print_warnings(p);
-    }
-    std::printf("%-38s %9s %9s %9s %5s %10s %8s %12s %12s\n", "setting", "texel_m", "patch_m",
-                "converge", "ss", "time_s", "shots", "max_rel_err", "mean_rel_err");
-    bool all_converged = true;
+    // Bad input throws before anything is written (the files come after the last rung).
+    bool all_converged = true, header = false;
     const app::Sweep sw = app::run_sweep(a.case_path, o, [&](const report::SweepRow& r) {
+        if (!std::exchange(header, true)) {
+            std::printf("%-38s %9s %9s %9s %5s %10s %8s %12s %12s\n", "setting", "texel_m",
+                        "patch_m", "converge", "ss", "time_s", "shots", "max_rel_err", "mean_rel_err");
+        }
         all_converged = all_converged && r.converged;
         std::printf("%-38s %9.4g %9.4g %9.3g %5d %10.3f %8lld %12.3g %12.3g%s\n",
                     r.setting.c_str(), r.texel_size_m, r.patch_size_m, r.converge,
@@ -234,8 +233,8 @@ int cmd_sweep(const CommonArgs& a, const std::string& out_arg) {
                     r.reference ? "  (reference)" : r.converged ? "" : "  (max_shots)");
         std::fflush(stdout);
     });
-    const scene::Case c = scene::load_case(a.case_path, o.overrides);
-    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / c.name
+    for (const std::string& w : sw.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / sw.name
                                                       : std::filesystem::path(out_arg);
     report::write_sweep(out, sw.rows, sw.title, sw.against);
     std::printf("errors against %s; Pareto front:", sw.against.c_str());

@@ -145,6 +145,7 @@ Sweep run_sweep(const std::string& path, const RunOptions& options,
     const bool with_expect = value_checks(base) > 0;
 
     Sweep sweep;
+    sweep.name = base.name;
     sweep.title = fmt::format("{}: accuracy against time", base.name);
     sweep.against = with_expect ? fmt::format("the case's [[expect]] values ({} checks)", value_checks(base))
                                 : std::string("the reference run");
@@ -164,6 +165,10 @@ Sweep run_sweep(const std::string& path, const RunOptions& options,
 
         const auto t0 = std::chrono::steady_clock::now();
         Prepared p = prepare(path, o);
+        if (sweep.rows.empty()) {
+            sweep.warnings = p.c.warnings;
+            sweep.warnings.insert(sweep.warnings.end(), p.mesh.warnings.begin(), p.mesh.warnings.end());
+        }
         report::RunInfo info;
         const solver::Solution s = run(p, o, info);
         report::SweepRow row;

@@ -29,6 +29,8 @@ std::vector<SweepRung> sweep_ladder(bool with_reference);
 
 struct Sweep {
     std::vector<report::SweepRow> rows;
+    std::string name;                   ///< the case's
+    std::vector<std::string> warnings;  ///< the case's and its mesh's, from the first rung
     std::string title;
     std::string against;  ///< "[[expect]] values (N checks)" or "the reference run"
 };

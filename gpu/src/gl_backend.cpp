@@ -178,11 +178,11 @@ public:
         virtuals_buf_ = buffer(virtuals.data(), virtuals.size() * sizeof(float));
         regions_ = m.regions.size();
         seen_buf_ = buffer(nullptr, ((regions_ + 31) / 32 + 1) * sizeof(std::uint32_t));
-        exchange_ = opt_.pair_culling ? solver::ExchangeTable(m) : solver::ExchangeTable();
-        const std::uint32_t all = 0xFFFFFFFFu;
-        exchange_buf_ = exchange_.bits().empty()
-                            ? buffer(&all, sizeof all)
-                            : buffer(exchange_.bits().data(), exchange_.bits().size() * sizeof(std::uint32_t));
+        exchange_ = solver::ExchangeTable::share(m, opt_.pair_culling, opt_.exchange);
+        const std::uint32_t unused = 0u;  // bound but not read when u_exchange_on is 0
+        exchange_buf_ = exchange_->bits().empty()
+                            ? buffer(&unused, sizeof unused)
+                            : buffer(exchange_->bits().data(), exchange_->bits().size() * sizeof(std::uint32_t));
         result_buf_ = buffer(nullptr, sizeof(GpuResult));
         const float no_table[2] = {0.0f, 0.0f};
         table_buf_ = buffer(no_table, sizeof no_table);
@@ -471,22 +471,12 @@ private:
     /// The radius of the sphere about a region's corner mean that holds its corners: whether
     /// the region is big enough, seen from a shooter, to be sure to cover an item-buffer pixel.
     static double region_radius(const mesh::SceneMesh& m, int region) {
-        const mesh::Region& r = m.regions[static_cast<std::size_t>(region)];
+        const std::vector<dvec3> corners = mesh::region_corners(m, region);
         dvec3 c(0.0);
-        int n = 0;
-        for (int k = 0; k < r.patch_count; ++k) {
-            for (const dvec3& v : m.patches[static_cast<std::size_t>(r.first_patch + k)].p) {
-                c += v;
-                ++n;
-            }
-        }
-        c /= double(std::max(n, 1));
+        for (const dvec3& v : corners) c += v;
+        c /= double(std::max<std::size_t>(corners.size(), 1));
         double radius = 0.0;
-        for (int k = 0; k < r.patch_count; ++k) {
-            for (const dvec3& v : m.patches[static_cast<std::size_t>(r.first_patch + k)].p) {
-                radius = std::max(radius, glm::length(v - c));
-            }
-        }
+        for (const dvec3& v : corners) radius = std::max(radius, glm::length(v - c));
         return radius;
     }
 
@@ -533,13 +523,12 @@ private:
             glUniform3fv(glGetUniformLocation(p, "u_centroid"), 1, &c.x);
             glUniform1f(glGetUniformLocation(p, "u_area"), float(s->shape_area_m2));
             glUniform1f(glGetUniformLocation(p, "u_dB"), dB);
-            // Pair culling: the shooter's row of the exchange table (row 0 of an all-ones
-            // word with every bit set when the table was not built).
+            // Pair culling: the shooter's row of the exchange table, where there is one.
+            const bool culling = !exchange_->bits().empty();
             glUniform1ui(glGetUniformLocation(p, "u_exchange_row"),
-                         exchange_.bits().empty() ? 0u
-                                                  : static_cast<GLuint>(std::size_t(s->region) *
-                                                                        exchange_.words_per_row()));
-            glUniform1i(glGetUniformLocation(p, "u_exchange_on"), exchange_.bits().empty() ? 0 : 1);
+                         culling ? static_cast<GLuint>(std::size_t(s->region) * exchange_->words_per_row())
+                                 : 0u);
+            glUniform1i(glGetUniformLocation(p, "u_exchange_on"), culling ? 1 : 0);
         } else {
             glUniform1ui(glGetUniformLocation(p, "u_shooter"), 0xFFFFFFFFu);
         }
@@ -658,7 +647,7 @@ private:
     GLuint texels_buf_ = 0, charts_buf_ = 0, flux_buf_ = 0, ranges_buf_ = 0, virtual_H_buf_ = 0,
            virtuals_buf_ = 0, seen_buf_ = 0, sums_buf_ = 0, result_buf_ = 0, vbo_ = 0, ids_vbo_ = 0,
            table_buf_ = 0, exchange_buf_ = 0;
-    solver::ExchangeTable exchange_;
+    std::shared_ptr<const solver::ExchangeTable> exchange_;
     GLuint H_tex_ = 0, unshot_tex_ = 0, item_[2] = {0, 0}, depth_[2] = {0, 0}, fbo_[2] = {0, 0};
     GLuint vao_ = 0;
     GLsizei occluder_vertices_ = 0;

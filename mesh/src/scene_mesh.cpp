@@ -892,6 +892,20 @@ std::size_t count_t_junctions(const SceneMesh& m) {
     return count;
 }
 
+std::vector<glm::dvec3> region_corners(const SceneMesh& m, int region) {
+    const Region& r = m.regions[static_cast<std::size_t>(region)];
+    std::vector<glm::dvec3> c;
+    for (int k = 0; k < r.patch_count; ++k) {
+        const Patch& p = m.patches[static_cast<std::size_t>(r.first_patch + k)];
+        c.insert(c.end(), std::begin(p.p), std::end(p.p));
+    }
+    std::sort(c.begin(), c.end(), [](const glm::dvec3& a, const glm::dvec3& b) {
+        return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+    });
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    return c;
+}
+
 std::vector<int> find_regions(const SceneMesh& m, const std::string& name) {
     std::vector<int> out;
     for (std::size_t k = 0; k < m.regions.size(); ++k) {

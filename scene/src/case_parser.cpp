@@ -695,7 +695,7 @@ private:
                                                  fmt::format("reflectance[{}]", i), kReflectance);
             }
             const glm::dvec3& c = m.reflectance_rgb;
-            m.reflectance = 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+            m.reflectance = luminous(c);
             // Typed values: channels count as equal when they agree to decimal rounding.
             const double spread = std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b});
             m.coloured = spread > 1e-12;

@@ -100,7 +100,7 @@ public:
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = 1e-7 * diameter_;
         set_patches(mesh, band);
-        exchange_ = options.pair_culling ? ExchangeTable(mesh) : ExchangeTable();
+        exchange_ = ExchangeTable::share(mesh, options.pair_culling, options.exchange);
         build_embree();
     }
 
@@ -189,7 +189,7 @@ public:
             // Cull pairs of regions that cannot exchange, then patches wholly behind the
             // shooter's plane (its own region included).
             bool any_front = false;
-            if (exchange_.can(s.region, rq.region)) {
+            if (exchange_->can(s.region, rq.region)) {
                 for (const auto& v : rq.p) any_front |= glm::dot(v - s.centroid, s.normal) > offset_;
             }
             for_texels(q, [&](std::size_t t) {
@@ -524,7 +524,7 @@ private:
     const dvec3* parts_world_ = nullptr;       ///< this shot's parts, 3 corners each
     dvec3 shooter_[3];                         ///< this shot's triangle
     double diameter_ = 1.0, offset_ = 1e-7;
-    ExchangeTable exchange_;
+    std::shared_ptr<const ExchangeTable> exchange_;
     StageTimes times_;
 };
 

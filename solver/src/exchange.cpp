@@ -10,20 +10,8 @@ namespace exitance::solver {
 ExchangeTable::ExchangeTable(const mesh::SceneMesh& m) {
     regions_ = m.regions.size();
     if (regions_ == 0 || regions_ > kMaxRegions) return;
-    // Each region's corners: its patches' vertices (the back of a two-sided surface has its
-    // own patches but no occluder triangles; refinement adds no point outside the region).
     std::vector<std::vector<glm::dvec3>> corners(regions_);
-    for (const mesh::Patch& p : m.patches) {
-        auto& c = corners[static_cast<std::size_t>(p.region)];
-        c.insert(c.end(), std::begin(p.p), std::end(p.p));
-    }
-    const auto less = [](const glm::dvec3& a, const glm::dvec3& b) {
-        return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
-    };
-    for (auto& c : corners) {  // neighbouring patches share their corners
-        std::sort(c.begin(), c.end(), less);
-        c.erase(std::unique(c.begin(), c.end()), c.end());
-    }
+    for (std::size_t r = 0; r < regions_; ++r) corners[r] = mesh::region_corners(m, static_cast<int>(r));
     // The same tolerance as the backends' "behind the shooter's plane".
     const double eps = 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
     // front[a * R + b]: some corner of b lies strictly in front of a's plane.

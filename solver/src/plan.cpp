@@ -35,12 +35,7 @@ bool can_occlude(const scene::Case& c, const mesh::SceneMesh& m) {
         // normal; test the raised face corners.
         for (int r : mesh::find_regions(m, g.over)) {
             const mesh::Region& reg = m.regions[static_cast<std::size_t>(r)];
-            // Its patches' corners: the back of a two-sided surface has no occluder triangles.
-            for (int k = 0; k < reg.patch_count; ++k) {
-                for (const glm::dvec3& v : m.patches[static_cast<std::size_t>(reg.first_patch + k)].p) {
-                    points.push_back(v + g.height_m * reg.normal);
-                }
-            }
+            for (const glm::dvec3& v : mesh::region_corners(m, r)) points.push_back(v + g.height_m * reg.normal);
         }
     }
     points = extreme_points(points);

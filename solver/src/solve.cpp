@@ -243,9 +243,6 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     return out;
 }
 
-/// Luminous weights of the R, G, B channels (SPEC: Y = 0.2126 R + 0.7152 G + 0.0722 B).
-constexpr double kLuminousWeight[3] = {0.2126, 0.7152, 0.0722};
-
 /// The visible band in three channels, each shot with the sources' luminous flux (white
 /// light), combined as Y = sum w_c X_c. What leaves is a luminous band whose reflectance per
 /// texel is the effective one, sum w_c rho_c H_c / H, so B = E + rho H and the absorbed
@@ -259,19 +256,18 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
     BandOutcome out;
     std::vector<double> reflected;  // sum w_c rho_c H_c per texel
     CompensatedSum sums[4];         // emitted, absorbed, escaped, unshot
-    bool first = true;
     for (int channel : {1, 0, 2}) {
+        const bool first = channel == 1;  // green refines the mesh for all three
         const auto make = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan, channel); };
         BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo,
                                     refine_mesh && first, escape_fraction, progress, s);
-        if (first) out.overshoot = ch.overshoot;
-        const double w = kLuminousWeight[channel];
+        const double w = scene::kLuminousWeights[channel];
         if (first) {
+            out.overshoot = ch.overshoot;
             out.H.assign(ch.H.size(), 0.0);
             out.virtual_H.assign(ch.virtual_H.size(), 0.0);
             reflected.assign(ch.H.size(), 0.0);
         }
-        first = false;
         for (std::size_t t = 0; t < ch.H.size(); ++t) {
             out.H[t] += w * ch.H[t];
             reflected[t] += w * ch.band.rho[t] * ch.H[t];
@@ -304,6 +300,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
     BackendOptions bo = options.backend;
     bo.shadows = plan.shadows.on;
+    // One pair-culling table for every band and channel: refinement keeps the regions.
+    if (bo.pair_culling && !bo.exchange) bo.exchange = std::make_shared<const ExchangeTable>(m);
     bool refine_left = options.refine.enabled;
 
     // Overshooting needs the fraction of light that escapes: probed once, only when asked.
@@ -347,9 +345,9 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
         };
         BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, refine_left,
                                       escape_fraction, progress, s);
-        s.thermal.overshoot = heat.overshoot;
         ThermalSolution& th = s.thermal;
         th.on = true;
+        th.overshoot = heat.overshoot;
         th.closed = plan.enclosure.closed();
         th.reference_K = reference;
         th.escape_fraction = plan.enclosure.escape_fraction();

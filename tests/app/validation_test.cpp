@@ -73,7 +73,8 @@ TEST_P(Conformance, V2FurnaceMeanMatchesPhiOverAOneMinusRho) {
 
 TEST_P(Conformance, V2InColourIsTheLuminousSumOfThreeFurnaces) {
     // Each channel is its own furnace: mean H_c = Phi / (A (1 - rho_c)), and Y = sum w_c H_c.
-    const double rho[3] = {0.8, 0.5, 0.2}, w[3] = {0.2126, 0.7152, 0.0722};
+    const double rho[3] = {0.8, 0.5, 0.2};
+    const double* w = scene::kLuminousWeights;
     double exact = 0.0, rho_y = 0.0;
     for (int k = 0; k < 3; ++k) {
         exact += w[k] * 1000.0 / (80.0 * (1.0 - rho[k]));

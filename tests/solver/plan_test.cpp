@@ -101,7 +101,7 @@ TEST(Plan, GrayMaterialsNeedOneChannelAColouredOneThree) {
     scene::Material red = c.materials[0];
     red.name = "red";
     red.reflectance_rgb = {0.6, 0.3, 0.2};
-    red.reflectance = 0.2126 * 0.6 + 0.7152 * 0.3 + 0.0722 * 0.2;
+    red.reflectance = scene::luminous(red.reflectance_rgb);
     red.coloured = true;
     c.materials.push_back(red);
     EXPECT_FALSE(plan(c).colour.on) << "a coloured material no surface uses does not count";

@@ -80,7 +80,11 @@ TEST_P(Stability, ASliverStripLightsTheRoomAndConservesEnergy) { run("sliver_str
 
 TEST_P(Stability, ATwoCentimetreCubeInAFortyMetreHallGetsAtLeastItsDirectLight) {
     const CaseRun r = run("small_object_in_hall");
-    const double direct = 20000.0 / (4.0 * std::numbers::pi * 9.48 * 9.48);
+    // An isotropic lamp straight above the top's centre: I / d^2.
+    const scene::LuminaireInstance lamp = r.p.c.luminaire_instances().front();
+    const int top_region = mesh::find_regions(r.p.mesh, "cube/top").front();
+    const double d = lamp.position.z - r.p.mesh.regions[static_cast<std::size_t>(top_region)].origin.z;
+    const double direct = lamp.flux_lm / (4.0 * std::numbers::pi * d * d);
     const double top = solver::surface_mean_lux(r.p.mesh, r.s, "cube/top");
     EXPECT_GE(top, direct * (1.0 - 1e-3));
     // Its upper bound: direct light plus the brightest the hall's ceiling could be, seen

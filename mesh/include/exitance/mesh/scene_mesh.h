@@ -154,4 +154,9 @@ std::size_t count_t_junctions(const SceneMesh& m);
 /// A planar face named as users name it ("desk", "room/floor"): all regions with that name.
 std::vector<int> find_regions(const SceneMesh& m, const std::string& name);
 
+/// The distinct corners of a region's patches. Every point of the region is a convex
+/// combination of them; the back of a two-sided surface has them too (it has no occluder
+/// triangles of its own).
+std::vector<glm::dvec3> region_corners(const SceneMesh& m, int region);
+
 }  // namespace exitance::mesh

@@ -71,6 +71,14 @@ struct Environment {
     SourceLoc loc;
 };
 
+/// Luminous weights of the R, G, B channels (SPEC: Y = 0.2126 R + 0.7152 G + 0.0722 B).
+inline constexpr double kLuminousWeights[3] = {0.2126, 0.7152, 0.0722};
+
+/// Luminous Y of an [r, g, b] triple.
+inline double luminous(const glm::dvec3& rgb) {
+    return kLuminousWeights[0] * rgb.r + kLuminousWeights[1] * rgb.g + kLuminousWeights[2] * rgb.b;
+}
+
 struct Material {
     std::string name;
     glm::dvec3 reflectance_rgb{0.0};  ///< each in [0, 1)

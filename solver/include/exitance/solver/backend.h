@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "exitance/solver/exchange.h"
 #include "exitance/mesh/grid.h"
 #include "exitance/mesh/scene_mesh.h"
 #include "exitance/scene/photometry.h"
@@ -55,6 +56,9 @@ struct BackendOptions {
     int shooter_samples = 4;     ///< visibility samples on a shooting patch (power of 4 used)
     double near_factor = 100.0;  ///< exact form factor when r < near_factor * sqrt(A_s)
     bool pair_culling = true;    ///< skip region pairs that cannot exchange (ExchangeTable)
+    /// The mesh's table, built once by the caller for every band it uploads (refinement keeps
+    /// the regions); null: the backend builds its own.
+    std::shared_ptr<const ExchangeTable> exchange;
 };
 
 /// Flux of one shot (lm), summed in a fixed order so it does not depend on the thread count.

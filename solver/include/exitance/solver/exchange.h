@@ -4,6 +4,7 @@
 /// lying beyond each other's planes, they never do, and neither backend tests them.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "exitance/mesh/scene_mesh.h"
@@ -17,6 +18,13 @@ public:
 
     ExchangeTable() = default;
     explicit ExchangeTable(const mesh::SceneMesh& m);
+
+    /// What a backend uploading `m` uses: no table without culling, else `given` or a new one.
+    static std::shared_ptr<const ExchangeTable> share(const mesh::SceneMesh& m, bool culling,
+                                                      std::shared_ptr<const ExchangeTable> given) {
+        if (!culling) return std::make_shared<const ExchangeTable>();
+        return given ? given : std::make_shared<const ExchangeTable>(m);
+    }
 
     [[nodiscard]] bool can(int a, int b) const {
         if (bits_.empty()) return true;
