@@ -80,42 +80,47 @@ float solid_angle_parallelogram(vec3 o, vec3 corner, vec3 du, vec3 dv) {
 // The per-texel and per-chart tables of the receiving passes, read through buffer textures:
 // texelFetch gathers a vector of lanes at once, where an SSBO read at a per-lane index is a
 // scalar loop on llvmpipe (measured on the office at 1 M texels: docs/PERFORMANCE.md).
+// One fetch per texel and four per chart (each fetch is a gather of every lane, so the
+// records are packed: gl_backend.cpp's GpuTexel and GpuChart).
 struct Texel {
-    vec2 uv;      // centroid in chart cell units
-    uint chart;
-    uint patch_id;
+    vec2 uv;      // centroid in chart cell units; its cell is floor(uv) (the host sees to it)
     float area;
-    float full;   // 1: a whole cell (integrate with 2 x 2 Gauss), 0: clipped (centroid)
-    uvec2 atlas;  // its atlas texel; its cell in the chart is atlas - chart.info.yz
+    uint chart;
+    bool full;    // a whole cell (integrate with 2 x 2 Gauss), else clipped (centroid)
 };
 struct Chart {
     vec3 origin;
     float radius;     // of the chart's region: is it big enough to cover an item-buffer pixel
     vec3 du;
+    uvec2 corner;     // the chart's atlas corner
     vec3 dv;
+    uint region;      // its row and column in the exchange table
+    uint drawn;       // the region id drawn in the item buffer (a back side's is its front's)
     vec3 normal;
     float rho;
-    uvec4 info;       // x the region id drawn in the item buffer, yz the chart's atlas corner,
-                      // w the region's row in the exchange table
 };
-layout(binding = 6) uniform usamplerBuffer u_texels;    // two texels per Texel
-layout(binding = 7) uniform usamplerBuffer u_charts;    // five texels per Chart
-layout(binding = 8) uniform usamplerBuffer u_seen;      // region bits the projection drew
+layout(binding = 6) uniform usamplerBuffer u_texels;    // one texel per Texel
+layout(binding = 7) uniform usamplerBuffer u_charts;    // four texels per Chart
+layout(binding = 8) uniform usamplerBuffer u_seen;      // 1 per region the projection drew
 layout(binding = 9) uniform usamplerBuffer u_exchange;  // region-pair bits
 
 Texel load_texel(uint k) {
-    uvec4 a = texelFetch(u_texels, int(2u * k));
-    uvec4 b = texelFetch(u_texels, int(2u * k + 1u));
-    return Texel(uintBitsToFloat(a.xy), a.z, a.w, uintBitsToFloat(b.x), uintBitsToFloat(b.y), b.zw);
+    uvec4 a = texelFetch(u_texels, int(k));
+    return Texel(uintBitsToFloat(a.xy), uintBitsToFloat(a.z), a.w & 0x7FFFFFFFu, (a.w >> 31u) != 0u);
 }
 
 Chart load_chart(uint c) {
-    vec4 origin = uintBitsToFloat(texelFetch(u_charts, int(5u * c)));
-    vec3 du = uintBitsToFloat(texelFetch(u_charts, int(5u * c + 1u)).xyz);
-    vec3 dv = uintBitsToFloat(texelFetch(u_charts, int(5u * c + 2u)).xyz);
-    vec4 normal_rho = uintBitsToFloat(texelFetch(u_charts, int(5u * c + 3u)));
-    uvec4 info = texelFetch(u_charts, int(5u * c + 4u));
-    return Chart(origin.xyz, origin.w, du, dv, normal_rho.xyz, normal_rho.w, info);
+    uvec4 a = texelFetch(u_charts, int(4u * c)), b = texelFetch(u_charts, int(4u * c + 1u)),
+          d = texelFetch(u_charts, int(4u * c + 2u)), e = texelFetch(u_charts, int(4u * c + 3u));
+    uint region = d.w & 0x7FFFFFFFu;
+    return Chart(uintBitsToFloat(a.xyz), uintBitsToFloat(a.w), uintBitsToFloat(b.xyz),
+                 uvec2(b.w & 0xFFFFu, b.w >> 16u), uintBitsToFloat(d.xyz), region, region - (d.w >> 31u),
+                 uintBitsToFloat(e.xyz), uintBitsToFloat(e.w));
+}
+
+// A texel's atlas texel: its chart's corner plus its cell.
+ivec2 atlas_texel(Texel tx, Chart ch) {
+    return ivec2(ch.corner) + ivec2(floor(tx.uv));
 }
 
 // Bit b of a bit table.

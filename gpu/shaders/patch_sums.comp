@@ -12,14 +12,14 @@ void main() {
     uint p = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 64u + gl_LocalInvocationID.x;
     if (p >= u_patches) return;
     uvec2 r = ranges[p];
-    float rho = load_chart(load_texel(r.x).chart).rho;
+    Chart ch = load_chart(load_texel(r.x).chart);
     float unshot = 0.0, arrived = 0.0, absorbed = 0.0;
     for (uint k = r.x; k < r.x + r.y; ++k) {
         Texel tx = load_texel(k);
-        unshot += imageLoad(u_atlas, ivec2(tx.atlas)).y * tx.area;
+        unshot += imageLoad(u_atlas, atlas_texel(tx, ch)).y * tx.area;
         float f = texelFetch(u_flux, int(k)).x;
         arrived += f;
-        absorbed += (1.0 - rho) * f;
+        absorbed += (1.0 - ch.rho) * f;
     }
     sums[p] = vec4(unshot, arrived, absorbed, 0.0);
 }

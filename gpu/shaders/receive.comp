@@ -50,7 +50,8 @@ uniform float u_scale;      // factor on every candela value
 uniform float u_near_factor;
 uniform float u_inv_diameter;
 uniform int u_res;
-uniform uint u_shooter;     // patch id of the shooter (its unshot is cleared)
+uniform uint u_shooter_first;  // the shooter's texels (their unshot is cleared)
+uniform uint u_shooter_count;
 uniform float u_residual;   // the shooter's unshot exitance after the shot: -overshoot / area
 uniform uint u_exchange_row;  // the shooter region's first word in `exchange`
 uniform int u_exchange_on;    // 0: the table was not built, every pair is tested
@@ -108,7 +109,7 @@ float visibility(vec3 pos, vec3 n, int region, float radius) {
     // A region the projection drew no pixel of is hidden, unless it is too small to be sure of
     // a pixel (under two pixels across from here): then depth alone decides.
     bool tiny = radius < 2.0 * pixel * dist;
-    bool marked = region < 0 || tiny || table_bit(u_seen, uint(region));
+    bool marked = region < 0 || tiny || texelFetch(u_seen, region).x != 0u;
     return (u_shadows == 0 || (marked && (own || by_depth))) ? 1.0 : 0.0;
 }
 
@@ -131,10 +132,10 @@ float mean_form_factor(Texel tx, Chart ch, vec3 pos) {
     float diagonal = length(ch.du + ch.dv);
     float reach = 8.0 * (sqrt(u_area) + diagonal);
     float beside = sqrt(u_area) + diagonal;
-    int side = tx.full < 0.5 || r2 > reach * reach ? 1 : (r2 < beside * beside ? 8 : 2);
+    int side = !tx.full || r2 > reach * reach ? 1 : (r2 < beside * beside ? 8 : 2);
     int count = side * side;
     float parts = float(max(side / 2, 1));
-    vec2 cell = vec2(tx.atlas - ch.info.yz);
+    vec2 cell = floor(tx.uv);
     float f = 0.0;
     for (int s = 0; s < count; ++s) {
         int a = s % side, b = s / side;
@@ -153,22 +154,22 @@ float mean_form_factor(Texel tx, Chart ch, vec3 pos) {
 // clipped cell samples its centroid.
 float point_irradiance(Texel tx, Chart ch, vec3 pos) {
     vec3 du = ch.du, dv = ch.dv;
-    vec2 cell = vec2(tx.atlas - ch.info.yz);
+    vec2 cell = floor(tx.uv);
     vec3 corner = ch.origin + cell.x * du + cell.y * dv;
     float front = dot(u_eye - corner, ch.normal) > 0.0 ? 1.0 : 0.0;
     float flux = 0.0;
-    if (tx.full > 0.5) {
+    if (tx.full) {
         for (int a = 0; a < 2; ++a) {
             for (int b = 0; b < 2; ++b) {
                 vec3 sub = corner + (0.5 * float(a)) * du + (0.5 * float(b)) * dv;
                 vec3 mid = sub + 0.25 * (du + dv);
-                float v = visibility(mid, ch.normal, int(ch.info.x), ch.radius);
+                float v = visibility(mid, ch.normal, int(ch.drawn), ch.radius);
                 flux += v * intensity_toward(normalize(mid - u_eye)) *
                         solid_angle_parallelogram(u_eye, sub, 0.5 * du, 0.5 * dv);
             }
         }
     } else {
-        flux = visibility(pos, ch.normal, int(ch.info.x), ch.radius) *
+        flux = visibility(pos, ch.normal, int(ch.drawn), ch.radius) *
                intensity_toward(normalize(pos - u_eye)) * solid_angle_parallelogram(u_eye, corner, du, dv);
     }
     return front * flux / length(cross(du, dv));
@@ -184,44 +185,32 @@ void receive(uint k) {
     // Culling first: texels of regions that cannot exchange with the shooter's (pair
     // culling), behind the shooter's plane, in regions the projection never drew, or hidden
     // in the item buffer skip the form factor altogether.
-    bool paired = u_exchange_on == 0 || table_bit(u_exchange, 32u * u_exchange_row + ch.info.w);
+    bool paired = u_exchange_on == 0 || table_bit(u_exchange, 32u * u_exchange_row + ch.region);
     bool behind = !paired || dot(pos - u_centroid, u_n) <= 0.0;
-    float vis = behind ? 0.0 : visibility(pos, ch.normal, int(ch.info.x), ch.radius);
+    float vis = behind ? 0.0 : visibility(pos, ch.normal, int(ch.drawn), ch.radius);
     float dH = vis == 0.0 ? 0.0 : u_dB * mean_form_factor(tx, ch, pos);
-    bool shooter = tx.patch_id == u_shooter;
+    bool shooter = k - u_shooter_first < u_shooter_count;
 #else
     float dH = point_irradiance(tx, ch, pos);
     bool shooter = false;
 #endif
-    ivec2 at = ivec2(tx.atlas);
+    ivec2 at = atlas_texel(tx, ch);
     vec2 hu = imageLoad(u_atlas, at).xy;
     float unshot = shooter ? u_residual : hu.y;
     imageStore(u_atlas, at, vec4(hu.x + dH, unshot + ch.rho * dH, 0.0, 0.0));
     flux[k] = dH * tx.area;
 }
 
-#ifdef POINT_SHOT
-void main() {
-    uint k = element_index();
-    if (k < u_count) receive(k);
-}
-#else
-// A patch shot reaches only the texels of patches the host found could receive it (in front
-// of the shooter's plane and not culled by pair), in at most kRuns runs of consecutive texels:
-// invocation g is texel u_run_first[r] + g - u_run_start[r] of the last run r that starts at or
-// before g. The texels outside the runs receive nothing, and their flux was cleared.
-const int kRuns = RUNS;  // gl_backend.cpp's kRuns
-uniform uint u_run_first[kRuns];  // first texel of each run
-uniform uint u_run_start[kRuns];  // invocations before it; 0xFFFFFFFF for unused runs
+// One dispatch per run of consecutive texels, invocation g receiving texel u_first + g. A
+// point shot is one run of every texel; a patch shot reaches only the texels of patches the
+// host found could receive it (in front of the shooter's plane and not culled by pair): the
+// texels outside its runs receive nothing, and their flux was cleared.
+uniform uint u_first;
 
 void main() {
     uint g = element_index();
-    if (g >= u_count) return;
-    uint k = g;
-    for (int r = 0; r < kRuns; ++r) k = g >= u_run_start[r] ? u_run_first[r] + (g - u_run_start[r]) : k;
-    receive(k);
+    if (g < u_count) receive(u_first + g);
 }
-#endif
 #else
 void main() {
     uint k = element_index();

@@ -31,7 +31,7 @@ using glm::dvec3;
 using glm::vec3;
 
 constexpr int kLocalSize = 64;
-constexpr std::size_t kRuns = 16;  ///< most runs of texels a patch shot dispatches (receive.comp)
+constexpr std::size_t kRuns = 64;  ///< most runs of texels (one dispatch each) a patch shot makes
 
 GLuint compute_program(const std::string& name, const char* body, const std::string& defines = "") {
     return link(name, {compile(GL_COMPUTE_SHADER, name, defines, body)});
@@ -59,16 +59,30 @@ void frame(const vec3& n, vec3& t, vec3& b) {
     b = glm::cross(n, t);
 }
 
+/// One buffer-texture texel each (common.glsl, TABLES): a texel's cell is floor(u, v).
 struct GpuTexel {
-    float u, v;
-    std::uint32_t chart, patch;
-    float area, full;
-    std::uint32_t atlas_x, atlas_y;
+    float u, v, area;
+    std::uint32_t chart_full;  ///< chart, and bit 31 set for a whole cell
 };
 struct GpuChart {
-    float origin[4], du[4], dv[4], normal_rho[4];
-    std::uint32_t info[4];
+    float origin[3], radius;
+    float du[3];
+    std::uint32_t corner;       ///< its atlas corner, x | y << 16
+    float dv[3];
+    std::uint32_t region_back;  ///< its region, and bit 31 set for a back side
+    float normal[3], rho;
 };
+constexpr std::uint32_t kBit31 = 0x80000000u;
+
+/// u as a float whose floor is the cell index i, where u lies in [i, i + 1]: the receiving
+/// passes find a texel's cell from its centroid, and a centroid within a rounding of the
+/// cell's edge (a sliver clipped by the region) must not round into the next cell.
+float in_cell(double u, int i) {
+    float f = float(u);
+    while (std::floor(f) < float(i)) f = std::nextafter(f, INFINITY);
+    while (std::floor(f) > float(i)) f = std::nextafter(f, -INFINITY);
+    return f;
+}
 struct GpuResult {
     float max_flux;  ///< signed unshot flux of the patch with the largest magnitude
     std::uint32_t max_index;
@@ -104,26 +118,24 @@ public:
                 g.origin[k] = float(ch.origin[k]);
                 g.du[k] = float(ch.du[k]);
                 g.dv[k] = float(ch.dv[k]);
-                g.normal_rho[k] = float(r.normal[k]);
+                g.normal[k] = float(r.normal[k]);
             }
-            g.origin[3] = float(region_radius(m, ch.region));
-            g.du[3] = g.dv[3] = 0.0f;
-            g.normal_rho[3] = 0.0f;  // set from the band below (interreflection may be off)
+            g.radius = float(region_radius(m, ch.region));
+            g.rho = 0.0f;  // set from the band below (interreflection may be off)
             // The id this region's texels find in the item buffer: only one side of a
             // two-sided surface is drawn (mesh/ puts the front right before the back).
             const int drawn = r.back ? ch.region - 1 : ch.region;
             if (r.back && m.regions[static_cast<std::size_t>(drawn)].name != r.name) {
                 throw GlError("internal: a back region does not follow its front region");
             }
-            g.info[0] = static_cast<std::uint32_t>(drawn);
-            g.info[1] = g.info[2] = 0;
-            g.info[3] = static_cast<std::uint32_t>(ch.region);  // its row in the exchange table
+            if (ch.region >= int(kBit31 - 1)) throw GlError("internal: too many regions for the chart table");
+            g.region_back = static_cast<std::uint32_t>(ch.region) | (drawn != ch.region ? kBit31 : 0u);
         }
         pack_charts(m, charts);
         std::vector<float> unshot(std::size_t(atlas_w_) * std::size_t(atlas_h_), 0.0f);
         for (std::size_t t = 0; t < texels_; ++t) {
             const mesh::Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
-            charts[static_cast<std::size_t>(r.chart)].normal_rho[3] = float(band.rho[t]);
+            charts[static_cast<std::size_t>(r.chart)].rho = float(band.rho[t]);
             unshot[atlas_index(t)] = float(band.emission[t]);
         }
         std::vector<float> virtuals(8 * std::max<std::size_t>(virtuals_, 1), 0.0f);
@@ -139,15 +151,15 @@ public:
         zero_buffer(virtual_H_buf_);
         virtuals_buf_ = buffer(virtuals.data(), virtuals.size() * sizeof(float));
         regions_ = m.regions.size();
-        seen_buf_ = buffer(nullptr, ((regions_ + 31) / 32 + 1) * sizeof(std::uint32_t));
+        seen_buf_ = buffer(nullptr, (regions_ + 1) * sizeof(std::uint32_t));
         exchange_ = solver::ExchangeTable::share(m, opt_.pair_culling, opt_.exchange);
         const std::uint32_t unused = 0u;  // bound but not read when u_exchange_on is 0
         exchange_buf_ = exchange_->bits().empty()
                             ? buffer(&unused, sizeof unused)
                             : buffer(exchange_->bits().data(), exchange_->bits().size() * sizeof(std::uint32_t));
-        charts_tbo_ = buffer_texture(charts_buf_, GL_RGBA32UI, 5 * charts.size());
+        charts_tbo_ = buffer_texture(charts_buf_, GL_RGBA32UI, 4 * charts.size());
         flux_tbo_ = buffer_texture(flux_buf_, GL_R32F, std::max<std::size_t>(texels_, 1));
-        seen_tbo_ = buffer_texture(seen_buf_, GL_R32UI, (regions_ + 31) / 32 + 1);
+        seen_tbo_ = buffer_texture(seen_buf_, GL_R32UI, regions_ + 1);
         exchange_tbo_ = buffer_texture(exchange_buf_, GL_R32UI, std::max<std::size_t>(exchange_->bits().size(), 1));
         result_buf_ = buffer(nullptr, sizeof(GpuResult));
         const float no_table[2] = {0.0f, 0.0f};
@@ -197,14 +209,15 @@ public:
         };
         glUseProgram(receive_point_);
         set(receive_point_);
-        glUniform1ui(glGetUniformLocation(receive_point_, "u_count"), static_cast<GLuint>(texels_));
-        run_receivers(texels_, virtual_point_, set);
+        runs_.assign(1, {0, texels_});
+        run_receivers(receive_point_, virtual_point_, set);
         mark(2);
         return finish_shot(src.flux_lm);
     }
 
     std::pair<int, double> select_shooter() override {
         if (last_.max_index == 0xFFFFFFFFu || last_.max_flux == 0.0f) return {-1, 0.0};
+        if (last_.max_index >= patches_) throw GlError("internal: the reduction chose no patch");
         return {static_cast<int>(last_.max_index), double(last_.max_flux)};
     }
 
@@ -225,9 +238,11 @@ public:
         const GLuint p = receive_patch_;
         glUseProgram(p);
         set_shooter_uniforms(p, eye, t, b, n, &s, dB);
-        glUniform1ui(glGetUniformLocation(p, "u_shooter"), static_cast<GLuint>(patch));
+        glUniform1ui(glGetUniformLocation(p, "u_shooter_first"), static_cast<GLuint>(s.first_texel));
+        glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), static_cast<GLuint>(s.texel_count));
         glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
-        run_receivers(set_receiving_runs(p, patch), virtual_patch_,
+        set_receiving_runs(patch);
+        run_receivers(p, virtual_patch_,
                       [&](GLuint q) { set_shooter_uniforms(q, eye, t, b, n, &s, dB); });
         mark(2);
         return finish_shot(phi);
@@ -282,12 +297,8 @@ private:
                 double u = 0.0, v = 0.0;  // the centroid in chart cell units
                 solver::chart_coords(m, pa.region, m.texels.position[t], u, v);
                 u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-                const std::size_t at = atlas_index(t);
-                texels[t] = {float(u), float(v), static_cast<std::uint32_t>(chart),
-                             static_cast<std::uint32_t>(m.texels.patch[t]), float(m.texels.area_m2[t]),
-                             mesh::whole_cell(m, t) ? 1.0f : 0.0f,
-                             static_cast<std::uint32_t>(at % std::size_t(atlas_w_)),
-                             static_cast<std::uint32_t>(at / std::size_t(atlas_w_))};
+                texels[t] = {in_cell(u, m.texels.i[t]), in_cell(v, m.texels.j[t]), float(m.texels.area_m2[t]),
+                             static_cast<std::uint32_t>(chart) | (mesh::whole_cell(m, t) ? kBit31 : 0u)};
             }
             const mesh::Chart& ch = m.charts[static_cast<std::size_t>(chart)];
             if (pa.texel_count > 0) {
@@ -297,19 +308,19 @@ private:
         }
         if (next != texels_) throw GlError("internal: the patches do not hold every texel");
         texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
-        texels_tbo_ = buffer_texture(texels_buf_, GL_RGBA32UI, 2 * texels.size());
+        texels_tbo_ = buffer_texture(texels_buf_, GL_RGBA32UI, texels.size());
         ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
         sums_buf_ = buffer(nullptr, std::max<std::size_t>(patches_, 1) * 4 * sizeof(float));
     }
 
     /// The texels a shot from `shooter` can reach, as at most kRuns runs of consecutive texels
-    /// set as uniforms of `program`; returns how many texels they hold. A patch is reached when
-    /// it is the shooter (its unshot is cleared), or when its region can exchange with the
-    /// shooter's and a texel centroid of it lies in front of the shooter's plane. The receiving
+    /// in runs_. A patch is reached when it is the shooter (its unshot is cleared), or when its
+    /// region can exchange with the shooter's and a texel centroid of it lies in front of the
+    /// shooter's plane. The receiving
     /// pass would give the others' texels nothing (its own test, per texel, is the same); it
     /// skips them, and their flux is cleared here. Where the reached patches make more runs,
     /// the shortest gaps between runs are closed (their texels are tested one by one).
-    std::size_t set_receiving_runs(GLuint program, int shooter) {
+    void set_receiving_runs(int shooter) {
         const mesh::Patch& s = m_->patches[static_cast<std::size_t>(shooter)];
         runs_.clear();
         for (std::size_t p = 0; p < patches_; ++p) {
@@ -328,20 +339,8 @@ private:
             }
         }
         close_narrowest_gaps(runs_, kRuns);
-        std::uint32_t first[kRuns], start[kRuns];
-        std::size_t count = 0;
-        for (std::size_t k = 0; k < kRuns; ++k) {
-            const bool used = k < runs_.size();
-            first[k] = used ? static_cast<std::uint32_t>(runs_[k].first) : 0u;
-            start[k] = used ? static_cast<std::uint32_t>(count) : 0xFFFFFFFFu;
-            if (used) count += runs_[k].second - runs_[k].first;
-        }
-        glUniform1uiv(glGetUniformLocation(program, "u_run_first"), kRuns, first);
-        glUniform1uiv(glGetUniformLocation(program, "u_run_start"), kRuns, start);
-        glUniform1ui(glGetUniformLocation(program, "u_count"), static_cast<GLuint>(count));
         const float zero = 0.0f;
         glClearNamedBufferData(flux_buf_, GL_R32F, GL_RED, GL_FLOAT, &zero);
-        return count;
     }
 
     /// The occluder triangles, non-indexed, with their region id per vertex.
@@ -371,10 +370,11 @@ private:
     }
 
     /// Shelf packing: charts sorted by height, placed left to right in rows of the page
-    /// width (at least 2048, or the widest chart). Fills each chart's atlas corner (info.yz).
+    /// width (at least 2048, or the widest chart). Fills each chart's atlas corner.
     void pack_charts(const mesh::SceneMesh& m, std::vector<GpuChart>& charts) {
         GLint max_size = 0;
         glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+        max_size = std::min<GLint>(max_size, 1 << 16);  // chart corners are packed in 16 bits each
         int width = 2048;
         for (const mesh::Chart& ch : m.charts) width = std::max(width, ch.nu);
         std::vector<std::size_t> order(m.charts.size());
@@ -392,8 +392,7 @@ private:
                 row = 0;
             }
             chart_corner_[k] = {x, y};
-            charts[k].info[1] = static_cast<std::uint32_t>(x);
-            charts[k].info[2] = static_cast<std::uint32_t>(y);
+            charts[k].corner = static_cast<std::uint32_t>(x) | (static_cast<std::uint32_t>(y) << 16);
             x += ch.nu;
             row = std::max(row, ch.nv);
         }
@@ -456,6 +455,10 @@ private:
         const int res = options_.item_buffer_size;
         glCreateTextures(GL_TEXTURE_2D, 1, &item_[k]);
         glTextureStorage2D(item_[k], 1, GL_R32UI, res, res);
+        // An integer texture with the default (linear) filters is incomplete, and the spec
+        // has a fetch from it read 0 (llvmpipe reads the texels anyway; a GPU need not).
+        glTextureParameteri(item_[k], GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(item_[k], GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         glCreateTextures(GL_TEXTURE_2D, 1, &depth_[k]);
         glTextureStorage2D(depth_[k], 1, GL_DEPTH_COMPONENT32F, res, res);
         glCreateFramebuffers(1, &fbo_[k]);
@@ -472,7 +475,7 @@ private:
                                     compile(GL_TESS_EVALUATION_SHADER, "project.tese", "", shaders::project_tese),
                                     compile(GL_FRAGMENT_SHADER, "project.frag", "", shaders::project_frag)});
         // One program per kind of shooter and of receiver (receive.comp says why).
-        const std::string tables = fmt::format("#define TABLES 1\n#define RUNS {}\n", kRuns),
+        const std::string tables = "#define TABLES 1\n",
                           point = "#define POINT_SHOT 1\n",
                           virtuals = "#define VIRTUAL 1\n";
         receive_patch_ = compute_program("receive.comp (patch shot)", shaders::receive_comp, tables);
@@ -582,16 +585,22 @@ private:
                                  : 0u);
             glUniform1i(glGetUniformLocation(p, "u_exchange_on"), culling ? 1 : 0);
         } else {
-            glUniform1ui(glGetUniformLocation(p, "u_shooter"), 0xFFFFFFFFu);
+            glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), 0u);
         }
     }
 
-    /// Runs the texel program (already in use, its uniforms set, u_count among them) over
-    /// `count` invocations, then the virtual receivers.
+    /// Runs the texel program (already in use, its uniforms set) over the texels of runs_, one
+    /// dispatch per run, then the virtual receivers.
     template <class SetVirtual>
-    void run_receivers(std::size_t count, GLuint virtual_program, SetVirtual&& set_virtual) {
+    void run_receivers(GLuint texel_program, GLuint virtual_program, SetVirtual&& set_virtual) {
         bind_common();
-        dispatch(count);
+        const GLint first = glGetUniformLocation(texel_program, "u_first"),
+                    count = glGetUniformLocation(texel_program, "u_count");
+        for (const TexelRun& r : runs_) {
+            glUniform1ui(first, static_cast<GLuint>(r.first));
+            glUniform1ui(count, static_cast<GLuint>(r.second - r.first));
+            dispatch(r.second - r.first);
+        }
         if (virtuals_ > 0) {
             glUseProgram(virtual_program);
             set_virtual(virtual_program);
