@@ -7,6 +7,7 @@ flat in uint v_region[];
 out vec3 c_position[];
 flat out uint c_region[];
 uniform vec3 u_eye;
+uniform vec3 u_n;
 uniform float u_max_angle;
 
 float level(vec3 a, vec3 b) {
@@ -21,7 +22,11 @@ void main() {
         float e0 = level(v_position[1], v_position[2]);
         float e1 = level(v_position[2], v_position[0]);
         float e2 = level(v_position[0], v_position[1]);
-        gl_TessLevelOuter[0] = e0;
+        // A triangle wholly behind the eye's plane would be clipped point by point after
+        // tessellation (its points are blends of its corners): a level of 0 drops it before.
+        bool behind = dot(v_position[0] - u_eye, u_n) < 0.0 && dot(v_position[1] - u_eye, u_n) < 0.0 &&
+                      dot(v_position[2] - u_eye, u_n) < 0.0;
+        gl_TessLevelOuter[0] = behind ? 0.0 : e0;
         gl_TessLevelOuter[1] = e1;
         gl_TessLevelOuter[2] = e2;
         gl_TessLevelInner[0] = max(e0, max(e1, e2));
