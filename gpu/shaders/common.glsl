@@ -44,6 +44,17 @@ float form_factor_exact(vec3 r, vec3 n, vec3 p0, vec3 p1, vec3 p2) {
     return max(-sum / (2.0 * PI), 0.0);
 }
 
+// form_factor_exact where the whole triangle lies in front of the receiver's plane: nothing to
+// clip, the same sum in the same order. The receiving pass takes it for the regions the host
+// found so (the receiver's plane is its region's, so one test on the host holds for all its
+// texels); on llvmpipe, where both sides of an if run, it saves the clipping and the horizon's
+// term at every sample.
+float form_factor_exact_front(vec3 r, vec3 n, vec3 p0, vec3 p1, vec3 p2) {
+    vec3 a0 = p0 - r, a1 = p1 - r, a2 = p2 - r;
+    float sum = contour_term(a0, a1, n) + contour_term(a1, a2, n) + contour_term(a2, a0, n);
+    return max(-sum / (2.0 * PI), 0.0);
+}
+
 // Disc approximation (Wallace et al. 1989).
 float form_factor_disc(vec3 r, vec3 n, vec3 c, vec3 ns, float area) {
     vec3 d = c - r;
@@ -55,11 +66,22 @@ float form_factor_disc(vec3 r, vec3 n, vec3 c, vec3 ns, float area) {
 }
 
 // The near/far rule of every backend: exact within near_factor * sqrt(area) of the centroid.
+bool near_shooter(vec3 r, vec3 c, float area, float near_factor) {
+    vec3 d = c - r;
+    return dot(d, d) < near_factor * near_factor * area;
+}
+
 float form_factor(vec3 r, vec3 n, vec3 p0, vec3 p1, vec3 p2, vec3 c, vec3 ns, float area,
                   float near_factor) {
-    vec3 d = c - r;
-    return dot(d, d) < near_factor * near_factor * area ? form_factor_exact(r, n, p0, p1, p2)
-                                                        : form_factor_disc(r, n, c, ns, area);
+    return near_shooter(r, c, area, near_factor) ? form_factor_exact(r, n, p0, p1, p2)
+                                                 : form_factor_disc(r, n, c, ns, area);
+}
+
+// The same rule for a shooter wholly in front of the receiver's plane.
+float form_factor_front(vec3 r, vec3 n, vec3 p0, vec3 p1, vec3 p2, vec3 c, vec3 ns, float area,
+                        float near_factor) {
+    return near_shooter(r, c, area, near_factor) ? form_factor_exact_front(r, n, p0, p1, p2)
+                                                 : form_factor_disc(r, n, c, ns, area);
 }
 
 // Solid angle of triangle (a, b, c) seen from o (Van Oosterom & Strackee 1983).

@@ -18,8 +18,12 @@ void main() {
     vec3 e = cross(p.p1.xyz - p.p0.xyz, p.p2.xyz - p.p0.xyz);
     float area = 0.5 * length(e);
     vec3 ns = normalize(e);
-    results[k] = vec4(form_factor_exact(p.r.xyz, p.n.xyz, p.p0.xyz, p.p1.xyz, p.p2.xyz),
+    results[2u * k] = vec4(form_factor_exact(p.r.xyz, p.n.xyz, p.p0.xyz, p.p1.xyz, p.p2.xyz),
                       form_factor_disc(p.r.xyz, p.n.xyz, c, ns, area),
                       form_factor(p.r.xyz, p.n.xyz, p.p0.xyz, p.p1.xyz, p.p2.xyz, c, ns, area, p.p2.w),
                       solid_angle_triangle(p.r.xyz, p.p0.xyz, p.p1.xyz, p.p2.xyz));
+    results[2u * k + 1u] = vec4(form_factor_exact_front(p.r.xyz, p.n.xyz, p.p0.xyz, p.p1.xyz, p.p2.xyz),
+                                form_factor_front(p.r.xyz, p.n.xyz, p.p0.xyz, p.p1.xyz, p.p2.xyz, c, ns,
+                                                  area, p.p2.w),
+                                0.0, 0.0);
 }

@@ -5,7 +5,9 @@
 //
 // POINT_SHOT is defined for the program a point source shoots with, undefined for patch
 // shots: each kind compiles only its own branch (on llvmpipe both sides of every if run,
-// masked, so a uniform if would cost the other kind's work on every texel).
+// masked, so a uniform if would cost the other kind's work on every texel). SHOOTER_IN_FRONT
+// makes the patch shot's program for the runs of texels whose regions have the whole shooter
+// in front of their plane (no clipping: form_factor_front).
 layout(local_size_x = 64) in;
 
 #ifdef POINT_SHOT
@@ -142,7 +144,11 @@ float mean_form_factor(Texel tx, Chart ch, vec3 pos) {
         vec2 gauss = mix(vec2(kGauss.x), vec2(kGauss.y), vec2(a & 1, b & 1));
         vec2 g = side == 1 ? tx.uv : cell + (vec2(a >> 1, b >> 1) + gauss) / parts;
         vec3 q = ch.origin + g.x * ch.du + g.y * ch.dv;
+#ifdef SHOOTER_IN_FRONT
+        f += form_factor_front(q, ch.normal, u_p0, u_p1, u_p2, u_centroid, u_n, u_area, u_near_factor);
+#else
         f += form_factor(q, ch.normal, u_p0, u_p1, u_p2, u_centroid, u_n, u_area, u_near_factor);
+#endif
     }
     return f / float(count);
 }

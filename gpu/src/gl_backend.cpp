@@ -107,6 +107,11 @@ public:
         texels_ = m.texels.size();
         virtuals_ = receivers.size();
         diameter_ = std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
+        // Where a shooter lies against a receiving plane is decided on the host in double and
+        // used by the receiving pass in float: only a margin far beyond float rounding of the
+        // scene's coordinates counts (set_receiving_runs).
+        const dvec3 far = glm::max(glm::abs(m.bounds_min), glm::abs(m.bounds_max));
+        plane_tolerance_ = 1e-5 * (diameter_ + std::max({far.x, far.y, far.z}));
 
         // Per-chart table: texel positions are origin + u du + v dv, nothing per texel in 3-D.
         std::vector<GpuChart> charts(m.charts.size());
@@ -209,8 +214,8 @@ public:
         };
         glUseProgram(receive_point_);
         set(receive_point_);
-        runs_.assign(1, {0, texels_});
-        run_receivers(receive_point_, virtual_point_, set);
+        runs_.assign(1, {0, texels_, false, false});
+        run_receivers(receive_point_, receive_point_, virtual_point_, set);
         mark(2);
         return finish_shot(src.flux_lm);
     }
@@ -235,14 +240,15 @@ public:
         if (opt_.shadows) project(0, eye, t, b, n);  // no occluder: no item buffer
         mark(1);
         const float dB = float(phi / s.shape_area_m2);
-        const GLuint p = receive_patch_;
-        glUseProgram(p);
-        set_shooter_uniforms(p, eye, t, b, n, &s, dB);
-        glUniform1ui(glGetUniformLocation(p, "u_shooter_first"), static_cast<GLuint>(s.first_texel));
-        glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), static_cast<GLuint>(s.texel_count));
-        glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
+        for (const GLuint p : {receive_front_, receive_patch_}) {
+            glUseProgram(p);
+            set_shooter_uniforms(p, eye, t, b, n, &s, dB);
+            glUniform1ui(glGetUniformLocation(p, "u_shooter_first"), static_cast<GLuint>(s.first_texel));
+            glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), static_cast<GLuint>(s.texel_count));
+            glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
+        }
         set_receiving_runs(patch);
-        run_receivers(p, virtual_patch_,
+        run_receivers(receive_patch_, receive_front_, virtual_patch_,
                       [&](GLuint q) { set_shooter_uniforms(q, eye, t, b, n, &s, dB); });
         mark(2);
         return finish_shot(phi);
@@ -314,28 +320,45 @@ private:
     }
 
     /// The texels a shot from `shooter` can reach, as at most kRuns runs of consecutive texels
-    /// in runs_. A patch is reached when it is the shooter (its unshot is cleared), or when its
-    /// region can exchange with the shooter's and a texel centroid of it lies in front of the
-    /// shooter's plane. The receiving
-    /// pass would give the others' texels nothing (its own test, per texel, is the same); it
-    /// skips them, and their flux is cleared here. Where the reached patches make more runs,
-    /// the shortest gaps between runs are closed (their texels are tested one by one).
+    /// in runs_. A patch is reached when it is the shooter (its unshot is cleared), or when
+    /// its region can exchange with the shooter's, a texel centroid of it lies in front of the
+    /// shooter's plane, and some of the shooter lies in front of its own plane. The receiving
+    /// pass would give the others' texels nothing (its own tests, per texel, come to the same);
+    /// it skips them, and their flux is cleared here. A run of patches with the whole shooter in
+    /// front of their plane is marked to skip clipping. Where the reached patches make more
+    /// runs, the narrowest gaps between runs are closed (their texels are tested one by one).
     void set_receiving_runs(int shooter) {
-        const mesh::Patch& s = m_->patches[static_cast<std::size_t>(shooter)];
+        const mesh::SceneMesh& m = *m_;
+        const mesh::Patch& s = m.patches[static_cast<std::size_t>(shooter)];
         runs_.clear();
+        bool clipped_gap = false;  // since the last run
         for (std::size_t p = 0; p < patches_; ++p) {
-            const mesh::Patch& r = m_->patches[p];
-            bool front = false;
-            for (const dvec3& c : patch_corners_[p]) front = front || glm::dot(c - s.centroid, s.normal) > 0.0;
-            if (r.texel_count == 0 ||
-                (int(p) != shooter && !(front && exchange_->can(s.region, r.region)))) {
+            const mesh::Patch& r = m.patches[p];
+            if (r.texel_count == 0) continue;
+            bool facing = false;  // some texel of r in front of the shooter's plane
+            for (const dvec3& c : patch_corners_[p]) facing = facing || glm::dot(c - s.centroid, s.normal) > 0.0;
+            // The shooter's corners against r's plane (its region's), beyond float rounding.
+            const dvec3& normal = m.regions[static_cast<std::size_t>(r.region)].normal;
+            int above = 0, below = 0;
+            for (const dvec3& v : s.p) {
+                const double d = glm::dot(v - r.centroid, normal);
+                above += d > plane_tolerance_ ? 1 : 0;
+                below += d < -plane_tolerance_ ? 1 : 0;
+            }
+            const bool can = facing && exchange_->can(s.region, r.region);
+            if (int(p) != shooter && (!can || below == 3)) {
+                // Per texel, those not facing or not paired get nothing whatever the kernel;
+                // the others get nothing only from the kernel that clips.
+                clipped_gap = clipped_gap || can;
                 continue;
             }
+            const bool front = int(p) != shooter && above == 3;
             const std::size_t first = std::size_t(r.first_texel), end = first + std::size_t(r.texel_count);
-            if (!runs_.empty() && runs_.back().second == first) {
-                runs_.back().second = end;
+            if (!runs_.empty() && runs_.back().end == first && runs_.back().front == front) {
+                runs_.back().end = end;
             } else {
-                runs_.push_back({first, end});
+                runs_.push_back({first, end, front, clipped_gap});
+                clipped_gap = false;
             }
         }
         close_narrowest_gaps(runs_, kRuns);
@@ -479,6 +502,8 @@ private:
                           point = "#define POINT_SHOT 1\n",
                           virtuals = "#define VIRTUAL 1\n";
         receive_patch_ = compute_program("receive.comp (patch shot)", shaders::receive_comp, tables);
+        receive_front_ = compute_program("receive.comp (patch shot, shooter in front)", shaders::receive_comp,
+                                         tables + "#define SHOOTER_IN_FRONT 1\n");
         receive_point_ = compute_program("receive.comp (point shot)", shaders::receive_comp, tables + point);
         virtual_patch_ = compute_program("receive.comp (virtual, patch shot)", shaders::receive_comp,
                                          tables + virtuals);
@@ -589,17 +614,17 @@ private:
         }
     }
 
-    /// Runs the texel program (already in use, its uniforms set) over the texels of runs_, one
-    /// dispatch per run, then the virtual receivers.
+    /// Runs the texel programs (their uniforms set) over the texels of runs_, one dispatch per
+    /// run (`front` for the runs marked so), then the virtual receivers.
     template <class SetVirtual>
-    void run_receivers(GLuint texel_program, GLuint virtual_program, SetVirtual&& set_virtual) {
+    void run_receivers(GLuint clipping, GLuint front, GLuint virtual_program, SetVirtual&& set_virtual) {
         bind_common();
-        const GLint first = glGetUniformLocation(texel_program, "u_first"),
-                    count = glGetUniformLocation(texel_program, "u_count");
         for (const TexelRun& r : runs_) {
-            glUniform1ui(first, static_cast<GLuint>(r.first));
-            glUniform1ui(count, static_cast<GLuint>(r.second - r.first));
-            dispatch(r.second - r.first);
+            const GLuint p = r.front ? front : clipping;
+            glUseProgram(p);
+            glUniform1ui(glGetUniformLocation(p, "u_first"), static_cast<GLuint>(r.first));
+            glUniform1ui(glGetUniformLocation(p, "u_count"), static_cast<GLuint>(r.end - r.first));
+            dispatch(r.end - r.first);
         }
         if (virtuals_ > 0) {
             glUseProgram(virtual_program);
@@ -701,7 +726,7 @@ private:
 
     void release() {
         release_scene();
-        for (GLuint p : {project_, receive_patch_, receive_point_, virtual_patch_, virtual_point_,
+        for (GLuint p : {project_, receive_patch_, receive_front_, receive_point_, virtual_patch_, virtual_point_,
                          patch_sums_, reduce_}) {
             glDeleteProgram(p);
         }
@@ -714,10 +739,11 @@ private:
     solver::BackendOptions opt_;
     std::size_t texels_ = 0, virtuals_ = 0, patches_ = 0, regions_ = 0;
     double diameter_ = 1.0;
+    double plane_tolerance_ = 0.0;  ///< upload()
     int atlas_w_ = 1, atlas_h_ = 1;
     std::vector<std::pair<int, int>> chart_corner_;
-    GLuint project_ = 0, receive_patch_ = 0, receive_point_ = 0, virtual_patch_ = 0, virtual_point_ = 0,
-           patch_sums_ = 0, reduce_ = 0;
+    GLuint project_ = 0, receive_patch_ = 0, receive_front_ = 0, receive_point_ = 0, virtual_patch_ = 0,
+           virtual_point_ = 0, patch_sums_ = 0, reduce_ = 0;
     GLuint texels_buf_ = 0, charts_buf_ = 0, flux_buf_ = 0, ranges_buf_ = 0, virtual_H_buf_ = 0,
            virtuals_buf_ = 0, seen_buf_ = 0, sums_buf_ = 0, result_buf_ = 0, vbo_ = 0, ids_vbo_ = 0,
            table_buf_ = 0, exchange_buf_ = 0;
@@ -797,7 +823,7 @@ std::vector<glm::vec4> evaluate_kernels(const std::vector<KernelProbe>& probes) 
     GLuint bufs[2];
     glCreateBuffers(2, bufs);
     glNamedBufferStorage(bufs[0], static_cast<GLsizeiptr>(in.size() * sizeof(float)), in.data(), 0);
-    std::vector<glm::vec4> out(probes.size());
+    std::vector<glm::vec4> out(2 * probes.size());
     glNamedBufferStorage(bufs[1], static_cast<GLsizeiptr>(std::max<std::size_t>(out.size(), 1) * 16),
                          nullptr, GL_DYNAMIC_STORAGE_BIT);
     glUseProgram(program);

@@ -49,8 +49,10 @@ struct KernelProbe {
     float near_factor = 100.0f;
 };
 
-/// The GLSL twins of solver/form_factor.h evaluated on the GPU, for conformance tests:
-/// per probe {form_factor_exact, form_factor_disc, form_factor, solid_angle_triangle}.
+/// The GLSL twins of solver/form_factor.h evaluated on the GPU, for conformance tests: per
+/// probe {form_factor_exact, form_factor_disc, form_factor, solid_angle_triangle}, then
+/// {form_factor_exact_front, form_factor_front, 0, 0} (the forms for a triangle wholly in front
+/// of the receiver's plane, meaningful only there).
 std::vector<glm::vec4> evaluate_kernels(const std::vector<KernelProbe>& probes);
 
 }  // namespace exitance::gpu
