@@ -78,7 +78,7 @@ constexpr std::uint32_t kBit31 = 0x80000000u;
 /// passes find a texel's cell from its centroid, and a centroid within a rounding of the
 /// cell's edge (a sliver clipped by the region) must not round into the next cell.
 float in_cell(double u, int i) {
-    float f = float(u);
+    float f = float(std::clamp(u, double(i), double(i) + 1.0));  // then at most a step or two
     while (std::floor(f) < float(i)) f = std::nextafter(f, INFINITY);
     while (std::floor(f) > float(i)) f = std::nextafter(f, -INFINITY);
     return f;
