@@ -12,6 +12,10 @@ void main() {
     uint p = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * 64u + gl_LocalInvocationID.x;
     if (p >= u_patches) return;
     uvec2 r = ranges[p];
+    if (r.y == 0u) {  // no texel to name its chart (r.x may be past the table)
+        sums[p] = vec4(0.0);
+        return;
+    }
     Chart ch = load_chart(load_texel(r.x).chart);
     float unshot = 0.0, arrived = 0.0, absorbed = 0.0;
     for (uint k = r.x; k < r.x + r.y; ++k) {

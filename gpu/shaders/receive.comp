@@ -209,8 +209,8 @@ void receive(uint k) {
 
 // One dispatch per run of consecutive texels, invocation g receiving texel u_first + g. A
 // point shot is one run of every texel; a patch shot reaches only the texels of patches the
-// host found could receive it (in front of the shooter's plane and not culled by pair): the
-// texels outside its runs receive nothing, and their flux was cleared.
+// host found could receive it (gl_backend.cpp, set_receiving_runs): the texels outside its
+// runs receive nothing, and their flux was cleared.
 uniform uint u_first;
 
 void main() {

@@ -72,7 +72,7 @@ struct GpuChart {
     std::uint32_t region_back;  ///< its region, and bit 31 set for a back side
     float normal[3], rho;
 };
-constexpr std::uint32_t kBit31 = 0x80000000u;
+constexpr std::uint32_t kBit31 = 0x80000000u;  ///< a flag beside a chart or region index (an int >= 0)
 
 /// u as a float whose floor is the cell index i, where u lies in [i, i + 1]: the receiving
 /// passes find a texel's cell from its centroid, and a centroid within a rounding of the
@@ -133,7 +133,6 @@ public:
             if (r.back && m.regions[static_cast<std::size_t>(drawn)].name != r.name) {
                 throw GlError("internal: a back region does not follow its front region");
             }
-            if (ch.region >= int(kBit31 - 1)) throw GlError("internal: too many regions for the chart table");
             g.region_back = static_cast<std::uint32_t>(ch.region) | (drawn != ch.region ? kBit31 : 0u);
         }
         pack_charts(m, charts);
@@ -509,7 +508,7 @@ private:
                                          tables + virtuals);
         virtual_point_ = compute_program("receive.comp (virtual, point shot)", shaders::receive_comp,
                                          tables + virtuals + point);
-        patch_sums_ = compute_program("patch_sums.comp", shaders::patch_sums_comp, "#define TABLES 1\n");
+        patch_sums_ = compute_program("patch_sums.comp", shaders::patch_sums_comp, tables);
         reduce_ = compute_program("reduce.comp", shaders::reduce_comp);
         glGenQueries(3, queries_);
     }
@@ -609,8 +608,6 @@ private:
                          culling ? static_cast<GLuint>(std::size_t(s->region) * exchange_->words_per_row())
                                  : 0u);
             glUniform1i(glGetUniformLocation(p, "u_exchange_on"), culling ? 1 : 0);
-        } else {
-            glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), 0u);
         }
     }
 
@@ -637,18 +634,15 @@ private:
                         GL_TEXTURE_FETCH_BARRIER_BIT);  // patch_sums reads the flux as a texture
     }
 
+    /// What the receiving and summing passes read and write (the projection binds its own).
     void bind_common() {
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, texels_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, charts_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, flux_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, ranges_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, virtual_H_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, seen_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, virtuals_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, sums_buf_);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, result_buf_);
         if (table_buf_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, table_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 10, exchange_buf_);
         glBindImageTexture(0, atlas_tex_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_RG32F);
         glBindTextureUnit(2, item_[0]);
         glBindTextureUnit(3, depth_[0]);
@@ -659,7 +653,6 @@ private:
         glBindTextureUnit(8, seen_tbo_);
         glBindTextureUnit(9, exchange_tbo_);
         glBindTextureUnit(10, flux_tbo_);
-
     }
 
     /// Per-patch sums and the reduction; reads the 32-byte result back.
