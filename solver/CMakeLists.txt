@@ -6,6 +6,8 @@ add_library(exitance_solver
   src/solve.cpp
   src/plan.cpp
   src/cpu_backend.cpp
+  src/shot_rays.cpp
+  src/two_level.cpp
   src/enclosure.cpp
   src/thermal.cpp
   src/viewfactors.cpp

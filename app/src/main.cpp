@@ -51,7 +51,9 @@ app::RunOptions run_options(const CommonArgs& a) {
         }
         o.overrides.push_back({s.substr(0, eq), s.substr(eq + 1)});
     }
-    o.progress = !a.quiet && ::isatty(STDERR_FILENO);
+    o.progress = a.quiet                    ? app::RunOptions::Progress::none
+                 : ::isatty(STDERR_FILENO) ? app::RunOptions::Progress::live
+                                           : app::RunOptions::Progress::lines;
     return o;
 }
 

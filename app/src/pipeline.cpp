@@ -17,35 +17,44 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// A progress line with an ETA from the geometric decay of unshot flux.
+/// Progress with an ETA from the geometric decay of unshot flux: on a terminal one live line
+/// redrawn every 0.2 s; elsewhere (a log, a batch) a whole line about every 10 s, so a long
+/// run is never silent and a log stays short.
 class ProgressLine {
 public:
-    explicit ProgressLine(double target) : target_(target), t0_(std::chrono::steady_clock::now()) {}
+    ProgressLine(double target, bool live)
+        : target_(target), live_(live), t0_(std::chrono::steady_clock::now()) {}
     ~ProgressLine() {
-        if (shown_) std::fputs("\r\033[K", stderr);
+        if (shown_ && live_) std::fputs("\r\033[K", stderr);
     }
     ProgressLine(const ProgressLine&) = delete;
     ProgressLine& operator=(const ProgressLine&) = delete;
 
-    bool update(long long shots, double unshot) {
+    bool update(const char* stage, long long shots, double unshot) {
         const double t = seconds_since(t0_);
-        if (t - last_ < 0.2) return true;
-        last_ = t;
         if (first_unshot_ <= 0.0) first_unshot_ = unshot;
+        if (t - last_ < (live_ ? 0.2 : 10.0)) return true;
+        last_ = t;
         std::string eta = "?";
         if (unshot > 0.0 && unshot < first_unshot_ && target_ > 0.0) {
             const double rate = std::log(first_unshot_ / unshot) / t;  // e-folds per second
             eta = fmt::format("{:.0f} s", std::max(0.0, std::log(unshot / target_) / rate));
+        }
+        if (!live_) {
+            std::fprintf(stderr, "exitance: %.0f s, shooting (%s), %lld shots, unshot %.3g %%, ETA %s\n",
+                         t, stage, shots, 100.0 * unshot, eta.c_str());
+            std::fflush(stderr);
+            return true;
         }
         const double done = target_ > 0.0 && unshot > 0.0 && first_unshot_ > target_
                                 ? std::clamp(std::log(first_unshot_ / unshot) /
                                                  std::log(first_unshot_ / target_), 0.0, 1.0)
                                 : 0.0;
         const int width = 30, filled = static_cast<int>(done * width);
-        std::fprintf(stderr, "\r\033[K[%s%s] %lld shots, unshot %.3g %%, ETA %s",
+        std::fprintf(stderr, "\r\033[K[%s%s] %s: %lld shots, unshot %.3g %%, ETA %s",
                      std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                     std::string(static_cast<std::size_t>(width - filled), '.').c_str(), shots,
-                     100.0 * unshot, eta.c_str());
+                     std::string(static_cast<std::size_t>(width - filled), '.').c_str(), stage,
+                     shots, 100.0 * unshot, eta.c_str());
         std::fflush(stderr);
         shown_ = true;
         return true;
@@ -53,8 +62,9 @@ public:
 
 private:
     double target_;
+    bool live_;
     std::chrono::steady_clock::time_point t0_;
-    double last_ = -1.0, first_unshot_ = 0.0;
+    double last_ = 0.0, first_unshot_ = 0.0;
     bool shown_ = false;
 };
 
@@ -132,15 +142,24 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     so.overshoot.mode = p.c.solver.overshoot;
     so.backend.shooter_samples = p.c.solver.shooter_samples;
     so.backend.near_factor = p.c.solver.near_factor;
+    so.two_level.enabled = p.c.solver.transport == scene::Transport::two_level;
+    so.two_level.fine_share = p.c.solver.fine_share;
+    so.two_level.stride = std::max(
+        1, static_cast<int>(std::lround(p.c.solver.coarse_spacing_m / p.c.solver.texel_size_m)));
+    so.two_level.cluster_size_m = 2.0 * p.c.solver.patch_size_m;
     so.refine.enabled = p.c.solver.adaptive;
     so.refine.cv = p.c.solver.refine_cv;
     so.refine.start_size_m = p.c.solver.patch_size_m;
     so.refine.min_size_m = std::min(p.c.solver.patch_size_m, 3.0 * p.c.solver.texel_size_m);
     so.refine.max_size_m = 2.0 * p.c.solver.patch_size_m;
     std::unique_ptr<ProgressLine> bar;
-    if (options.progress) bar = std::make_unique<ProgressLine>(so.converge);
+    if (options.progress != RunOptions::Progress::none) {
+        bar = std::make_unique<ProgressLine>(so.converge, options.progress == RunOptions::Progress::live);
+    }
     solver::Progress progress;
-    if (bar) progress = [&](long long shots, double u) { return bar->update(shots, u); };
+    if (bar) {
+        progress = [&](const char* stage, long long shots, double u) { return bar->update(stage, shots, u); };
+    }
     solver::Solution s = solver::solve(p.c, p.mesh, p.grids, p.plan, *backend, so, progress);
     bar.reset();
     info.device = backend->device();

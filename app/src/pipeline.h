@@ -19,7 +19,9 @@ inline constexpr const char* kVersion = "0.1.0";
 
 struct RunOptions {
     std::vector<scene::Override> overrides;  ///< --set, --quality and --backend, in order
-    bool progress = false;                   ///< show a progress line on stderr
+    /// Progress on stderr: none, a live line (a terminal), or a line about every 10 s (a log).
+    enum class Progress { none, live, lines };
+    Progress progress = Progress::none;
 };
 
 /// A loaded and meshed case with its effect plan.

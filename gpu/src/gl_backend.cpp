@@ -256,6 +256,14 @@ public:
     [[nodiscard]] double unshot_lm() override { return double(last_.unshot); }
     [[nodiscard]] double unshot_magnitude_lm() override { return double(last_.unshot_magnitude); }
 
+    void read_patch_unshot(std::vector<double>& flux) override {
+        std::vector<float> s(4 * std::max<std::size_t>(patches_, 1));
+        glGetNamedBufferSubData(sums_buf_, 0, static_cast<GLsizeiptr>(s.size() * sizeof(float)), s.data());
+        flux.resize(patches_);
+        for (std::size_t p = 0; p < patches_; ++p) flux[p] = double(s[4 * p]);
+        check_gl("read_patch_unshot");
+    }
+
     void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
         std::vector<float> h(std::size_t(atlas_w_) * std::size_t(atlas_h_));
         glGetTextureImage(atlas_tex_, 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(h.size() * sizeof(float)),
@@ -782,6 +790,7 @@ public:
                  const std::vector<std::int32_t>& old_of) override {
         backend_->repatch(m, b, old_of);
     }
+    void read_patch_unshot(std::vector<double>& flux) override { backend_->read_patch_unshot(flux); }
     void read_irradiance(std::vector<double>& h, std::vector<double>& v) override {
         backend_->read_irradiance(h, v);
     }

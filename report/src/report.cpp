@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <nlohmann/json.hpp>
 
 namespace exitance::report {
@@ -80,12 +81,23 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                   {"converge", c.solver.converge},
                   {"max_shots", c.solver.max_shots},
                   {"shooter_samples", c.solver.shooter_samples},
-                  {"overshoot", s.overshoot}};
+                  {"overshoot", s.overshoot},
+                  {"transport", scene::to_string(c.solver.transport)},
+                  {"fine_shots", s.fine_shots},
+                  {"coarse_shots", s.coarse_shots},
+                  {"coarse_nodes", s.coarse_nodes},
+                  {"coarse_evaluated", s.coarse_evaluated},
+                  {"coarse_interpolated", s.coarse_interpolated},
+                  {"closure_lm", s.closure_lm}};
     j["energy"] = {{"emitted_lm", s.energy.emitted_lm},
                    {"absorbed_lm", s.energy.absorbed_lm},
                    {"escaped_lm", s.energy.escaped_lm},
                    {"unshot_lm", s.energy.unshot_lm},
                    {"balance_error", s.energy.balance_error()}};
+    // Peak resident memory of the process so far (Linux reports ru_maxrss in KiB).
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    j["memory_mb"] = double(usage.ru_maxrss) / 1024.0;
     const Timing& t = info.timing;
     j["timing_s"] = {{"load", t.load},     {"mesh", t.mesh},     {"direct", t.direct},
                      {"solve", t.solve},   {"gather", t.gather}, {"report", t.report},
@@ -218,6 +230,12 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
         line(fmt::format("solve     {} shots, {}, unshot {:.3g} % of emitted (converge {:.3g} %)",
                          s.shots, s.converged ? "converged" : "NOT converged (max_shots reached)",
                          100.0 * s.unshot_fraction, 100.0 * c.solver.converge));
+    }
+    if (s.coarse_nodes > 0) {
+        line(fmt::format("transport two-level: {} shots onto the texels, {} onto {} coarse nodes "
+                         "({} node values computed, {} interpolated)",
+                         s.fine_shots, s.coarse_shots, s.coarse_nodes, s.coarse_evaluated,
+                         s.coarse_interpolated));
     }
     if (!s.overshoot.empty()) line("overshoot " + s.overshoot);
     if (s.thermal.on && !s.thermal.overshoot.empty()) line("overshoot (thermal) " + s.thermal.overshoot);

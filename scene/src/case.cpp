@@ -19,6 +19,7 @@ SolverSettings preset(Quality q) {
             s.shooter_samples = 1;
             s.item_buffer_px = 256;
             s.refine_cv = 0.3;
+            s.coarse_spacing_m = 0.5;
             break;
         case Quality::normal:
             s.texel_size_m = 0.05;
@@ -27,6 +28,7 @@ SolverSettings preset(Quality q) {
             s.shooter_samples = 4;
             s.item_buffer_px = 512;
             s.refine_cv = 0.15;
+            s.coarse_spacing_m = 0.25;
             break;
         case Quality::high:
             s.texel_size_m = 0.025;
@@ -35,6 +37,7 @@ SolverSettings preset(Quality q) {
             s.shooter_samples = 16;
             s.item_buffer_px = 1024;
             s.refine_cv = 0.1;
+            s.coarse_spacing_m = 0.125;
             break;
     }
     return s;
@@ -50,6 +53,10 @@ const char* to_string(Quality q) {
             return "high";
     }
     return "normal";
+}
+
+const char* to_string(Transport t) {
+    return t == Transport::texel ? "texel" : "two-level";
 }
 
 const char* to_string(EffectMode m) {

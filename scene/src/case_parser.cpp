@@ -500,13 +500,15 @@ private:
         std::optional<int> item_buffer_px;
         std::optional<ThermalReference> thermal_reference;
         std::optional<EffectMode> overshoot;
+        std::optional<Transport> transport;
+        std::optional<double> coarse_spacing_m, fine_share;
         const toml::node* texel_node = nullptr;
         const toml::node* patch_node = nullptr;
         r_.for_each(
             t, s,
             {"backend", "quality", "texel_size_m", "patch_size_m", "adaptive", "converge",
              "max_shots", "shooter_samples", "near_factor", "item_buffer_px", "refine_cv",
-             "thermal_reference", "overshoot"},
+             "thermal_reference", "overshoot", "transport", "coarse_spacing_m", "fine_share"},
             [&](const toml::key& key, const toml::node& v) {
                 const std::string_view k = key.str();
                 if (k == "backend") {
@@ -534,6 +536,12 @@ private:
                     item_buffer_px = static_cast<int>(r_.integer(v, s, k, 16, 8192));
                 } else if (k == "overshoot") {
                     overshoot = static_cast<EffectMode>(r_.choice(v, s, k, {"auto", "on", "off"}));
+                } else if (k == "transport") {
+                    transport = static_cast<Transport>(r_.choice(v, s, k, {"two-level", "texel"}));
+                } else if (k == "coarse_spacing_m") {
+                    coarse_spacing_m = r_.number(v, s, k, kPositive);
+                } else if (k == "fine_share") {
+                    fine_share = r_.number(v, s, k, kNonNegative);
                 } else if (k == "thermal_reference") {
                     thermal_reference =
                         static_cast<ThermalReference>(r_.choice(v, s, k, {"auto", "environment"}));
@@ -555,6 +563,10 @@ private:
         out.refine_cv = refine_cv.value_or(out.refine_cv);
         out.thermal_reference = thermal_reference.value_or(out.thermal_reference);
         out.overshoot = overshoot.value_or(out.overshoot);
+        out.transport = transport.value_or(out.transport);
+        // The coarse lattice follows the patch size unless given (SolverSettings).
+        out.coarse_spacing_m = coarse_spacing_m.value_or(0.5 * out.patch_size_m);
+        out.fine_share = fine_share.value_or(out.fine_share);
         out.loc = r_.loc(t);
         if (out.texel_size_m > out.patch_size_m) {
             const auto origin = [&](bool given) {

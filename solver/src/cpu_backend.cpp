@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -21,6 +22,7 @@
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/solve.h"
 #include "occluder_scene.h"
+#include "shot_rays.h"
 
 namespace exitance::solver {
 namespace {
@@ -31,43 +33,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Stratified, deterministic parts of a triangle: the 4^level sub-triangles of repeated
-/// midpoint subdivision (4^level <= wanted), in barycentric coordinates.
-std::vector<std::array<dvec3, 3>> triangle_parts(int wanted) {
-    int level = 0;
-    while (std::pow(4.0, level + 1) <= wanted) ++level;
-    std::vector<std::array<dvec3, 3>> tris{{{dvec3(1, 0, 0), dvec3(0, 1, 0), dvec3(0, 0, 1)}}};
-    for (int l = 0; l < level; ++l) {
-        std::vector<std::array<dvec3, 3>> next;
-        for (const auto& t : tris) {
-            const dvec3 a = 0.5 * (t[0] + t[1]), b = 0.5 * (t[1] + t[2]), c = 0.5 * (t[2] + t[0]);
-            next.push_back({t[0], a, c});
-            next.push_back({a, t[1], b});
-            next.push_back({c, b, t[2]});
-            next.push_back({a, b, c});
-        }
-        tris.swap(next);
-    }
-    return tris;
-}
-
-/// Most shooter parts one visibility query weighs (4^5).
-constexpr int kMaxParts = 1024;
-
 /// Visibility samples per axis over a texel for point-source shots.
 constexpr int kPointVisibility = 4;
 
-/// Gauss-Legendre points on [0, 1] (2-point rule: exact for cubics).
-constexpr double kGauss2[2] = {0.5 - 0.28867513459481287, 0.5 + 0.28867513459481287};
-/// Beside the shooter: subdivide a texel up to 2^5 per axis, until the 2 x 2 Gauss rule and
-/// the centre value agree to 1e-4 (F itself is at most 1).
-constexpr int kNearDepth = 5;
 /// A photometric source's cell is split until each part subtends at most about (1 degree)^2.
 constexpr double kCellSolidAngle = (3.14159265358979323846 / 180.0) *
                                    (3.14159265358979323846 / 180.0);
 /// Halvings at most: a 0.1 m cell down to 1.5 micrometres.
 constexpr int kMaxCellDepth = 16;
-constexpr double kNearTolerance = 1e-4;
 
 class CpuBackend final : public ShootingBackend {
 public:
@@ -96,7 +69,6 @@ public:
         unshot_B_ = band.emission;
         vH_.assign(recv_.size(), 0.0);
         vF_.assign(recv_.size(), 0.0);
-        parts_ = triangle_parts(std::min(options.shooter_samples, kMaxParts));
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = 1e-7 * diameter_;
         set_patches(mesh, band);
@@ -153,8 +125,8 @@ public:
         });
         times_.form_factor += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
-        const dvec3 target[1] = {src.position};
-        ShotTally tally = accumulate(target, 1, /*target_is_surface=*/false);
+        rays_->aim_at_point(src.position);
+        ShotTally tally = accumulate(/*point_shot=*/true);
         tally.shot_lm = src.flux_lm;
         times_.projection += seconds_since(t0);
         return tally;
@@ -208,15 +180,8 @@ public:
         times_.form_factor += seconds_since(t0);
 
         t0 = std::chrono::steady_clock::now();
-        std::vector<dvec3> targets(parts_.size()), corners(3 * parts_.size());
-        const auto at = [&](const dvec3& b) { return b.x * s.p[0] + b.y * s.p[1] + b.z * s.p[2]; };
-        for (std::size_t k = 0; k < parts_.size(); ++k) {
-            for (int q = 0; q < 3; ++q) corners[3 * k + q] = at(parts_[k][q]);
-            targets[k] = (corners[3 * k] + corners[3 * k + 1] + corners[3 * k + 2]) / 3.0;
-        }
-        parts_world_ = corners.data();
-        for (int q = 0; q < 3; ++q) shooter_[q] = s.p[q];
-        ShotTally tally = accumulate(targets.data(), static_cast<int>(targets.size()), true);
+        rays_->aim_at_patch(s);
+        ShotTally tally = accumulate(/*point_shot=*/false);
         tally.shot_lm = phi;
         times_.projection += seconds_since(t0);
         return tally;
@@ -233,6 +198,8 @@ public:
         for (double u : patch_unshot_) s.add(std::abs(u));
         return s.value();
     }
+
+    void read_patch_unshot(std::vector<double>& flux) override { flux = patch_unshot_; }
 
     void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
         texel_H = H_;
@@ -315,72 +282,28 @@ private:
         return sum;
     }
 
-    /// Form factor from texel t to shooting patch s, averaged over the texel: what the texel
-    /// receives is the integral of F over its area, and the centre value alone misjudges it,
-    /// which shows as energy appearing or vanishing in a closed room (the receivers' sum of
-    /// A F must equal the shooter's area). Whole cells use a 2 x 2 Gauss rule, and beside the
-    /// shooter (where F varies steeply, log-singular along a shared edge) adaptive subdivision;
-    /// cells clipped by the region's boundary keep their centroid. Measured on a 4 x 4 x 3 m
-    /// box at 0.1 m texels, 0.5 m patches, over every patch as shooter: the mean |closure
-    /// error| per shot falls from 4.4e-3 (centroid) to 3.7e-6, its mean from 7.9e-5 to -3.2e-6;
-    /// an 8 x 8 midpoint rule beside the shooter still left 1.0e-4 along shared edges.
+    /// Form factor from texel t to shooting patch s, averaged over the texel (whole cells:
+    /// cell_form_factor); cells clipped by the region's boundary keep their centroid.
     [[nodiscard]] double texel_form_factor(std::size_t t, const mesh::Patch& s, double nf) const {
         const mesh::SceneMesh& m = *m_;
-        const dvec3& r = m.texels.position[t];
-        const dvec3& n = texel_normal_[t];
         if (!mesh::whole_cell(m, t)) {
-            return form_factor(r, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, nf);
+            return form_factor(m.texels.position[t], texel_normal_[t], s.p, 3, s.centroid, s.normal,
+                               s.shape_area_m2, nf);
         }
         const mesh::Cell c = mesh::texel_cell(m, t);
-        const dvec3 d = r - s.centroid;
-        const double reach = std::sqrt(s.shape_area_m2) + glm::length(c.du + c.dv);
-        if (glm::dot(d, d) < reach * reach) {
-            return adaptive_form_factor(c.corner, c.du, c.dv, n, s, kNearDepth);
-        }
-        double sum = 0.0;
-        for (double ga : kGauss2) {
-            for (double gb : kGauss2) {
-                const dvec3 q = c.corner + ga * c.du + gb * c.dv;
-                sum += form_factor(q, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, nf);
-            }
-        }
-        return 0.25 * sum;
+        return cell_form_factor(c.corner, c.du, c.dv, texel_normal_[t], s, nf);
     }
 
-    /// Mean exact form factor over the cell corner + [0,1] du + [0,1] dv: 2 x 2 Gauss, split
-    /// in four where it disagrees with the centre value by more than kNearTolerance.
-    [[nodiscard]] static double adaptive_form_factor(const dvec3& corner, const dvec3& du,
-                                                     const dvec3& dv, const dvec3& n,
-                                                     const mesh::Patch& s, int depth) {
-        double gauss = 0.0;
-        for (double ga : kGauss2) {
-            for (double gb : kGauss2) gauss += form_factor_exact(corner + ga * du + gb * dv, n, s.p, 3);
-        }
-        gauss *= 0.25;
-        const double centre = form_factor_exact(corner + 0.5 * du + 0.5 * dv, n, s.p, 3);
-        if (depth == 0 || std::abs(gauss - centre) <= kNearTolerance) return gauss;
-        double sum = 0.0;
-        for (int a = 0; a < 2; ++a) {
-            for (int b = 0; b < 2; ++b) {
-                sum += adaptive_form_factor(corner + (0.5 * a) * du + (0.5 * b) * dv, 0.5 * du,
-                                            0.5 * dv, n, s, depth - 1);
-            }
-        }
-        return 0.25 * sum;
-    }
-
-    /// Fraction of `targets` texel t sees. A point source's light is integrated over the
+    /// Fraction of the shooter texel t sees. A point source's light is integrated over the
     /// texel's solid angle, so its visibility is too: kPointVisibility^2 points spread over a
     /// whole cell, where one ray from the centre would light or darken a texel on a shadow edge
     /// whole (measured on the office at draft: direct flux off by +0.4 % where shadow edges
     /// run along cell boundaries, within 0.1 % with 16 points). Patch shots sample the shooter
     /// instead (shooter_samples).
-    [[nodiscard]] double texel_visibility(std::size_t t, const dvec3* targets, int count,
-                                          bool target_is_surface) const {
+    [[nodiscard]] double texel_visibility(std::size_t t, bool point_shot) const {
         const mesh::SceneMesh& m = *m_;
-        if (target_is_surface || !opt_.shadows || !mesh::whole_cell(m, t)) {
-            return visibility(m.texels.position[t], texel_normal_[t], targets, count,
-                              target_is_surface);
+        if (!point_shot || !rays_->shadows() || !mesh::whole_cell(m, t)) {
+            return rays_->visibility(m.texels.position[t], texel_normal_[t]);
         }
         const mesh::Cell c = mesh::texel_cell(m, t);
         double sum = 0.0;
@@ -388,94 +311,21 @@ private:
             for (int b = 0; b < kPointVisibility; ++b) {
                 const dvec3 q = c.corner + ((a + 0.5) / kPointVisibility) * c.du +
                                 ((b + 0.5) / kPointVisibility) * c.dv;
-                sum += visibility(q, texel_normal_[t], targets, count, false);
+                sum += rays_->visibility(q, texel_normal_[t]);
             }
         }
         return sum / (kPointVisibility * kPointVisibility);
     }
 
-    /// Fraction of `targets` visible from point o with normal n. For a shooting patch the
-    /// targets are the centroids of its parts, and where only some are seen each counts with
-    /// its own exact form factor: the fraction of the patch's form factor that is visible,
-    /// not of its area (an unweighted count is biased wherever the hidden part is the near or
-    /// the far one, and more samples do not cure it). A shooter that straddles the receiver's
-    /// plane has parts wholly or partly behind it: those behind are outside the form factor
-    /// already and must not count as hidden (that lost 2e-4 of the flux per bounce around a
-    /// plate inside a box), and a part cut by the plane is tested at the mean of its corners
-    /// in front.
-    double visibility(const dvec3& o, const dvec3& n, const dvec3* targets, int count,
-                      bool target_is_surface) const {
-        if (!opt_.shadows) return 1.0;
-        const dvec3 org = o + offset_ * n;
-        const auto in_front = [&](const dvec3& p) { return glm::dot(p - org, n) > 0.0; };
-        // A shooter touching the plane (sharing the receiver's edge, as adjacent walls do)
-        // does not straddle it: only a vertex clearly behind does.
-        bool straddles = false;
-        if (target_is_surface) {
-            for (int q = 0; q < 3; ++q) straddles |= glm::dot(shooter_[q] - o, n) < -offset_;
-        }
-        std::array<signed char, kMaxParts> seen_k{};
-        int seen = 0;
-        if (!straddles) {
-            for (int k = 0; k < count; ++k) {
-                const bool v = clear(org, targets[k], target_is_surface);
-                seen_k[static_cast<std::size_t>(k)] = v ? 1 : 0;
-                seen += v ? 1 : 0;
-            }
-            if (!target_is_surface || seen == 0 || seen == count) return double(seen) / double(count);
-        }
-        double visible = 0.0, all = 0.0;
-        for (int k = 0; k < count; ++k) {
-            const dvec3* part = parts_world_ + 3 * k;
-            const double f = form_factor_exact(o, n, part, 3);
-            if (f <= 0.0) continue;
-            bool v = seen_k[static_cast<std::size_t>(k)] > 0;
-            if (straddles) {
-                dvec3 target = targets[k];
-                if (!in_front(target)) {
-                    dvec3 sum(0.0);
-                    int front = 0;
-                    for (int q = 0; q < 3; ++q) {
-                        if (in_front(part[q])) sum += part[q], ++front;
-                    }
-                    target = front > 0 ? sum / double(front) : target;
-                }
-                v = !in_front(target) || clear(org, target, true);
-            }
-            all += f;
-            visible += v ? f : 0.0;
-        }
-        return all > 0.0 ? visible / all : 1.0;
-    }
-
-    /// Whether nothing lies between org and target (short of it when it is on a surface, so
-    /// the shooter itself does not occlude).
-    [[nodiscard]] bool clear(const dvec3& org, const dvec3& target, bool target_is_surface) const {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        const dvec3 dir = target - org;
-        const double len = glm::length(dir);
-        RTCRay ray{};
-        ray.org_x = float(org.x), ray.org_y = float(org.y), ray.org_z = float(org.z);
-        ray.dir_x = float(dir.x), ray.dir_y = float(dir.y), ray.dir_z = float(dir.z);
-        ray.tnear = 0.0f;
-        ray.tfar = float(target_is_surface ? 1.0 - 1e-4 - 4.0 * offset_ / len : 1.0);
-        ray.mask = 0xFFFFFFFFu;
-        ray.flags = 0;
-        ray.time = 0.0f;
-        rtcOccluded1(scene_, &context, &ray);
-        return ray.tfar >= 0.0f;
-    }
-
     /// Applies visibility to the form factors in F_ (irradiance already scaled by the
     /// shooter), accumulates H and unshot, and tallies flux patch by patch.
-    ShotTally accumulate(const dvec3* targets, int count, bool target_is_surface) {
+    ShotTally accumulate(bool point_shot) {
         const mesh::SceneMesh& m = *m_;
         parallel_patches([&](std::size_t q) {
             CompensatedSum arrived, absorbed, reflected;
             for_texels(q, [&](std::size_t t) {
                 if (F_[t] == 0.0) return;  // signed in the thermal band
-                const double dH = F_[t] * texel_visibility(t, targets, count, target_is_surface);
+                const double dH = F_[t] * texel_visibility(t, point_shot);
                 const double a = m.texels.area_m2[t];
                 H_[t] += dH;
                 unshot_B_[t] += band_.rho[t] * dH;
@@ -490,8 +340,7 @@ private:
         });
         tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
             if (vF_[k] == 0.0) return;
-            vH_[k] += vF_[k] * visibility(recv_.position[k], recv_.normal[k], targets, count,
-                                          target_is_surface);
+            vH_[k] += vF_[k] * rays_->visibility(recv_.position[k], recv_.normal[k]);
         });
         CompensatedSum arrived, absorbed, reflected;
         for (std::size_t q = 0; q < arrived_.size(); ++q) {
@@ -509,6 +358,7 @@ private:
     void build_embree() {
         if (scene_) rtcReleaseScene(scene_);
         scene_ = occluder_scene(device_, m_->occluders, RTC_BUILD_QUALITY_HIGH);
+        rays_.emplace(scene_, offset_, opt_.shadows, opt_.shooter_samples);
     }
 
     RTCDevice device_ = nullptr;
@@ -520,9 +370,7 @@ private:
     std::vector<double> H_, unshot_B_, F_, vH_, vF_;
     std::vector<double> patch_unshot_, arrived_, absorbed_, reflected_;
     std::vector<dvec3> texel_normal_;
-    std::vector<std::array<dvec3, 3>> parts_;  ///< the shooter's parts, barycentric
-    const dvec3* parts_world_ = nullptr;       ///< this shot's parts, 3 corners each
-    dvec3 shooter_[3];                         ///< this shot's triangle
+    std::optional<ShotRays> rays_;  ///< this shot's shooter, as rays see it
     double diameter_ = 1.0, offset_ = 1e-7;
     std::shared_ptr<const ExchangeTable> exchange_;
     StageTimes times_;

@@ -3,6 +3,7 @@
 #include "exitance/solver/solve.h"
 #include "exitance/solver/enclosure.h"
 #include "exitance/solver/thermal.h"
+#include "exitance/solver/two_level.h"
 
 #include <algorithm>
 #include <chrono>
@@ -163,10 +164,14 @@ Overshoot plan_overshoot(const OvershootOptions& o, const mesh::SceneMesh& m, co
 /// largest unshot flux in magnitude until the sum of |unshot| is at most converge times the
 /// sum of |emission| (max_shots counts every band's shots). With `refine_mesh` the mesh is
 /// refined at the two checkpoints and the band rebuilt from `make` for the new texel order.
+/// With a `lattice` (the two-level transport) patch shots go onto the texels only while the
+/// patch holds at least two_level.fine_share of the band's flux; the rest of the band is shot
+/// onto the lattice's nodes (CoarseTransport) and interpolated to the texels.
 BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, mesh::SceneMesh& m,
                        const mesh::VirtualReceivers& receivers,
                        const std::vector<PointSource>& points, ShootingBackend& backend,
-                       const SolveOptions& options, const BackendOptions& bo, bool refine_mesh,
+                       const SolveOptions& options, const BackendOptions& bo,
+                       const std::shared_ptr<const CoarseLattice>& lattice, bool refine_mesh,
                        const std::function<double()>& escape_fraction, const Progress& progress,
                        Solution& s) {
     BandOutcome out;
@@ -223,23 +228,59 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     const double target = options.converge * total;
     if (refine_mesh && out.shots > 0) checkpoint(true);
     double unshot = backend.unshot_magnitude_lm();
+    const double fine_flux = lattice ? options.two_level.fine_share * total : 0.0;
+    bool stopped = false;
     while (unshot > target && s.shots < options.max_shots) {
         if (refine_mesh && checkpoints_done == 0 && out.shots >= emitters) checkpoint(true);
         if (refine_mesh && checkpoints_done == 1 && unshot <= 10.0 * target) checkpoint(false);
         const auto [patch, flux] = backend.select_shooter();
-        if (patch < 0 || flux == 0.0) break;
+        if (patch < 0 || flux == 0.0 || std::abs(flux) < fine_flux) break;
         // Over-relaxation: omega times the unshot flux leaves, (1 - omega) of it stays behind.
         tally(backend.shoot_patch(patch, ov.on ? (ov.omega - 1.0) * flux : 0.0));
+        ++s.fine_shots;
         unshot = backend.unshot_magnitude_lm();
-        if (progress && s.shots % 16 == 0 && !progress(s.shots, total > 0 ? unshot / total : 0.0)) {
+        if (progress && s.shots % 16 == 0 &&
+            !progress("texels", s.shots, total > 0 ? unshot / total : 0.0)) {
+            stopped = true;
             break;
         }
     }
+    backend.read_irradiance(out.H, out.virtual_H);
+    double unshot_signed = backend.unshot_lm();
+    if (lattice && !stopped && unshot > target && s.shots < options.max_shots) {
+        // The coarse level takes over the unshot flux of every patch.
+        CoarseOptions co;
+        co.cluster_size_m = options.two_level.cluster_size_m;
+        co.closed = escape_fraction() < 1e-4;  // as Enclosure::closed()
+        CoarseTransport coarse(m, lattice, receivers, out.band, bo, co);
+        std::vector<double> flux;
+        backend.read_patch_unshot(flux);
+        coarse.set_unshot(std::move(flux));
+        unshot = coarse.unshot_magnitude_lm();
+        while (unshot > target && s.shots < options.max_shots) {
+            const auto [shooter, f] = coarse.select_shooter();
+            if (shooter < 0 || f == 0.0) break;
+            tally(coarse.shoot(shooter, ov.on ? ov.omega : 1.0));
+            ++s.coarse_shots;
+            unshot = coarse.unshot_magnitude_lm();
+            if (progress && !progress("coarse", s.shots, total > 0 ? unshot / total : 0.0)) {
+                break;
+            }
+        }
+        unshot_signed = coarse.unshot_lm();
+        s.coarse_evaluated += coarse.evaluated();
+        s.coarse_interpolated += coarse.interpolated();
+        s.closure_lm += coarse.closure_lm();
+        add_interpolated(*lattice, coarse.node_H(), out.H);
+        for (std::size_t k = 0; k < out.virtual_H.size(); ++k) out.virtual_H[k] += coarse.virtual_H()[k];
+        const StageTimes ct = coarse.times();
+        s.coarse_stage.projection += ct.projection;
+        s.coarse_stage.form_factor += ct.form_factor;
+    }
     out.solve_s = seconds_since(t0);
     out.converged = unshot <= target;
-    out.energy = {emitted.value(), absorbed.value(), escaped.value(), backend.unshot_lm()};
+    out.energy = {emitted.value(), absorbed.value(), escaped.value(), unshot_signed};
     out.unshot_fraction = total > 0.0 ? unshot / total : 0.0;
-    backend.read_irradiance(out.H, out.virtual_H);
     return out;
 }
 
@@ -250,7 +291,8 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
 BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::SceneMesh& m,
                            const mesh::VirtualReceivers& receivers,
                            const std::vector<PointSource>& points, ShootingBackend& backend,
-                           const SolveOptions& options, const BackendOptions& bo, bool refine_mesh,
+                           const SolveOptions& options, const BackendOptions& bo,
+                           const std::shared_ptr<const CoarseLattice>& lattice, bool refine_mesh,
                            const std::function<double()>& escape_fraction,
                            const Progress& progress, Solution& s) {
     BandOutcome out;
@@ -259,7 +301,7 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
     for (int channel : {1, 0, 2}) {
         const bool first = channel == 1;  // green refines the mesh for all three
         const auto make = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan, channel); };
-        BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo,
+        BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo, lattice,
                                     refine_mesh && first, escape_fraction, progress, s);
         const double w = scene::kLuminousWeights[channel];
         if (first) {
@@ -302,7 +344,14 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     bo.shadows = plan.shadows.on;
     // One pair-culling table for every band and channel: refinement keeps the regions.
     if (bo.pair_culling && !bo.exchange) bo.exchange = std::make_shared<const ExchangeTable>(m);
-    bool refine_left = options.refine.enabled;
+    // The two-level transport meshes no further: its coarse nodes, not the patches, carry
+    // the light that does not make detail (docs/decisions/0009).
+    std::shared_ptr<const CoarseLattice> lattice;
+    if (options.two_level.enabled) {
+        lattice = std::make_shared<const CoarseLattice>(build_coarse_lattice(m, options.two_level.stride));
+        s.coarse_nodes = lattice->size();
+    }
+    bool refine_left = options.refine.enabled && !lattice;
 
     // Overshooting needs the fraction of light that escapes: probed once, only when asked.
     std::optional<double> escape;
@@ -329,11 +378,11 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
                          std::any_of(light.band.emission.begin(), light.band.emission.end(),
                                      [](double e) { return e > 0.0; });
         if (any && !plan.colour.on) {
-            light = shoot_band(visible, m, receivers, points, backend, options, bo, refine_left,
-                               escape_fraction, progress, s);
+            light = shoot_band(visible, m, receivers, points, backend, options, bo, lattice,
+                               refine_left, escape_fraction, progress, s);
             refine_left = false;
         } else if (any) {
-            light = shoot_channels(c, plan, m, receivers, points, backend, options, bo,
+            light = shoot_channels(c, plan, m, receivers, points, backend, options, bo, lattice,
                                    refine_left, escape_fraction, progress, s);
             refine_left = false;
         }
@@ -343,8 +392,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
         const auto thermal = [&](const mesh::SceneMesh& mm) {
             return make_thermal_band(c, mm, reference);
         };
-        BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, refine_left,
-                                      escape_fraction, progress, s);
+        BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, lattice,
+                                      refine_left, escape_fraction, progress, s);
         ThermalSolution& th = s.thermal;
         th.on = true;
         th.overshoot = heat.overshoot;
@@ -374,6 +423,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     s.energy = light.energy;
     s.unshot_fraction = light.unshot_fraction;
     s.stage = backend.times();
+    s.stage.projection += s.coarse_stage.projection;
+    s.stage.form_factor += s.coarse_stage.form_factor;
 
     // Gather: per-texel results into patches, grids and sensors.
     const auto t0 = std::chrono::steady_clock::now();

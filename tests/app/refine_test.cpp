@@ -89,6 +89,7 @@ TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
     // 1e-3 is in docs/ACCURACY.md.
     solver::SolveOptions so;
     so.converge = gl() ? 5e-2 : 1e-2;
+    so.two_level.enabled = false;  // refinement is the texel transport's (docs/decisions/0009)
 
     mesh::SceneMesh uniform_mesh = start;
     const solver::Solution uniform = solver::solve(c, uniform_mesh, grids, plan, *backend(), so);

@@ -27,6 +27,13 @@ enum class ThermalReference {
 enum class EffectMode { automatic, on, off };
 
 /// Solver knobs. Values come from the quality preset unless the case (or --set) gives them.
+/// How light moves between patches (docs/decisions/0009-two-level-transport.md).
+enum class Transport {
+    two_level,  ///< detail onto the texels, the rest onto coarse nodes interpolated to them
+    texel,      ///< every shot onto every texel (cost: patches x texels)
+};
+const char* to_string(Transport t);
+
 struct SolverSettings {
     std::string backend = "auto";  ///< auto | gl | cpu
     Quality quality = Quality::normal;
@@ -49,6 +56,13 @@ struct SolverSettings {
     /// Overshooting (extension): "auto" turns it on where at least 75 % of reflected light
     /// stays in the scene (mean reflectance times the fraction that does not escape).
     EffectMode overshoot = EffectMode::automatic;
+    /// The transport (extension): "two-level" (default) or "texel".
+    Transport transport = Transport::two_level;
+    /// Two-level: spacing of the coarse nodes (extension); default half the patch size.
+    double coarse_spacing_m = 0.25;
+    /// Two-level: a patch shoots onto the texels while it holds at least this share of the
+    /// band's emitted flux (extension); 0 shoots every patch onto the texels.
+    double fine_share = 0.01;
     SourceLoc loc;                  ///< the [solver] table (or the file when absent)
 };
 

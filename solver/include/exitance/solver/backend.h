@@ -103,6 +103,9 @@ public:
     /// Sum over patches of |unshot flux|: what convergence is judged on (the same as
     /// unshot_lm() where nothing emits less than nothing).
     [[nodiscard]] virtual double unshot_magnitude_lm() = 0;
+    /// Unshot flux (lm, signed) per patch: what the coarse transport (two_level.h) takes over
+    /// once the shots that make detail are done.
+    virtual void read_patch_unshot(std::vector<double>& flux) = 0;
     /// Irradiance H (lux) per texel (mesh order) and per virtual receiver.
     virtual void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) = 0;
     [[nodiscard]] virtual StageTimes times() const = 0;

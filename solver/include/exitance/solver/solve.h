@@ -106,9 +106,18 @@ struct Solution {
     std::size_t patches_start = 0;      ///< patch count before refinement
     int refine_rounds = 0;              ///< rounds that changed the mesh
     double refine_s = 0.0;              ///< wall time spent re-meshing
-    StageTimes stage;
+    StageTimes stage;                   ///< both levels
+    StageTimes coarse_stage;            ///< the coarse level's share of `stage`
     double direct_s = 0.0;              ///< wall time of the luminaire shots
     double solve_s = 0.0;               ///< wall time of the patch shots
+    long long fine_shots = 0;           ///< patch shots onto the texels (two-level transport)
+    long long coarse_shots = 0;         ///< patch shots onto the coarse nodes
+    std::size_t coarse_nodes = 0;       ///< the coarse lattice's nodes (0: texel transport)
+    long long coarse_evaluated = 0;     ///< node values computed, over all coarse shots
+    long long coarse_interpolated = 0;  ///< node values interpolated, over all coarse shots
+    /// Closed scenes: sum over coarse shots of |shot - arrived| before the closure scaling
+    /// (lm, every band and channel), TwoLevelOptions / CoarseOptions::closed.
+    double closure_lm = 0.0;
     double gather_s = 0.0;              ///< reading back and reducing the results
     bool visible_converged = true;      ///< the visible band reached converge
     ThermalSolution thermal;            ///< thermal.on: the thermal band ran
@@ -135,16 +144,28 @@ struct OvershootOptions {
     double auto_threshold = 0.75;  ///< auto: on where rho_mean (1 - e) is at least this
 };
 
+/// The two-level transport (two_level.h; docs/decisions/0009-two-level-transport.md).
+struct TwoLevelOptions {
+    bool enabled = true;       ///< false: every shot lands on every texel (the texel transport)
+    /// A patch shoots onto the texels while its unshot flux is at least this share of what the
+    /// band emits; below it, onto the coarse nodes.
+    double fine_share = 0.01;
+    int stride = 5;            ///< coarse nodes every this many texels
+    double cluster_size_m = 1.0;  ///< coarse shooters: a region's patches within such squares
+};
+
 struct SolveOptions {
     double converge = 1e-3;
+    TwoLevelOptions two_level;
     OvershootOptions overshoot;
     long long max_shots = 200000;
     BackendOptions backend;
     RefineOptions refine;
 };
 
-/// Called now and then during shooting: shots so far, unshot / emitted. Return false to stop.
-using Progress = std::function<bool(long long shots, double unshot_fraction)>;
+/// Called now and then during shooting: the stage ("texels": shots that land on every texel;
+/// "coarse": shots onto the coarse nodes), shots so far, unshot / emitted. Return false to stop.
+using Progress = std::function<bool(const char* stage, long long shots, double unshot_fraction)>;
 
 /// Runs every band the plan asks for through one shooting loop: the visible band (luminaires
 /// first, then the patch with the most unshot flux until unshot <= converge * emitted or

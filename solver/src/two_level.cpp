@@ -1,0 +1,857 @@
+#include "exitance/solver/two_level.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <limits>
+#include <stdexcept>
+
+#include <embree3/rtcore.h>
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "exitance/solver/exchange.h"
+#include "exitance/solver/form_factor.h"
+#include "exitance/solver/solve.h"
+#include "occluder_scene.h"
+#include "shot_rays.h"
+
+namespace exitance::solver {
+namespace {
+
+using glm::dvec3;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// A node is near a shooter when its centre is closer than this many times the shooter's
+/// size (sqrt A) plus the node's radius: there its texels are integrated one by one with the
+/// cell rule the CPU reference uses (log-singular beside a shared edge), beyond it the
+/// node's quadrature points suffice.
+constexpr double kNearReach = 2.0;
+/// Beyond this many sqrt(A) from a shooter's centroid a coarse point uses the 6-point Gauss
+/// rule (form_factor_gauss6: 1.3e-4 at worst there) instead of the contour integral.
+constexpr double kGaussReach = 4.0;
+/// Beyond this many times a shooter group's radius, the group's four moment points
+/// (CoarseTransport::Impl::far_rule) stand for its patches.
+constexpr double kFarGroup = 4.0;
+/// The cell rule beside a shooter at the coarse level: what a node misjudges there is spread
+/// over its hat's (2 stride - 1)^2 texels, so 1e-3 and 8 x 8 sub-cells suffice.
+constexpr CellRule kCoarseCellRule{3, 1e-3};
+/// Fewer items than this run on the calling thread: a parallel loop costs more to start.
+constexpr std::size_t kSerialBelow = 32;
+
+/// The 2 x 2 rule of a whole hat: per axis the weights 1 - |i| / k over i in (-k, k) have
+/// mean 0 and second moment M2 / M0; two points at +-sqrt(M2 / M0) (in texels) match both and
+/// the odd moments, so the rule is exact for cubics on each axis.
+double hat_moment_offset(int k) {
+    double m0 = 0.0, m2 = 0.0;
+    for (int i = -(k - 1); i <= k - 1; ++i) {
+        const double w = 1.0 - std::abs(i) / double(k);
+        m0 += w;
+        m2 += w * i * i;
+    }
+    return std::sqrt(m2 / m0);
+}
+
+/// Gauss-Jacobi points and weights for the integral over [0, 1] of (1 - x) f(x): exact for
+/// cubics. Four per axis over a whole hat (+-x, each half weighted like its side) give the
+/// 16-point rule used beside a shooter, where the field is too steep for the 2 x 2 rule.
+constexpr double kJacobiX[2] = {0.15505102572168219, 0.64494897427831781};
+constexpr double kJacobiW[2] = {0.31804138174397717, 0.18195861825602283};
+
+/// Where i lies between lattice lines lo and hi (0 where they coincide).
+double fraction(int i, int lo, int hi) { return hi > lo ? double(i - lo) / double(hi - lo) : 0.0; }
+
+template <class Fn>
+void parallel_range(std::size_t n, Fn&& fn) {
+    if (n < kSerialBelow) {
+        for (std::size_t k = 0; k < n; ++k) fn(k);
+        return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t k = r.begin(); k != r.end(); ++k) fn(k);
+                      });
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
+    std::vector<std::uint8_t> blind(m.texels.size(), 0);
+    if (m.occluders.region.empty()) return blind;
+    RTCDevice device = rtcNewDevice("verbose=0");
+    if (!device) throw std::runtime_error("Embree: rtcNewDevice failed");
+    RTCScene scene = occluder_scene(device, m.occluders, RTC_BUILD_QUALITY_MEDIUM);
+    const double offset = 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
+    // Sixteen directions over the hemisphere: four at 30 degrees from the normal, four at 60
+    // and eight at 80 (a ceiling just above a one-sided panel sees the room only grazing).
+    constexpr int kRays = 16;
+    double dirs[kRays][3];
+    for (int k = 0; k < kRays; ++k) {
+        const double polar = (k < 4 ? 30.0 : k < 8 ? 60.0 : 80.0) * kPi / 180.0;
+        const double azimuth = k < 8 ? (90.0 * (k % 4) + (k < 4 ? 0.0 : 45.0)) * kPi / 180.0
+                                     : (45.0 * (k - 8) + 22.5) * kPi / 180.0;
+        dirs[k][0] = std::sin(polar) * std::cos(azimuth);
+        dirs[k][1] = std::sin(polar) * std::sin(azimuth);
+        dirs[k][2] = std::cos(polar);
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.texels.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t t = range.begin(); t != range.end(); ++t) {
+            const mesh::Region& reg = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+            const dvec3 u = glm::normalize(reg.u), v = glm::cross(reg.normal, u);
+            const dvec3 o = m.texels.position[t] + offset * reg.normal;
+            bool sees = false;
+            for (int k = 0; k < kRays && !sees; ++k) {
+                const dvec3 d = dirs[k][0] * u + dirs[k][1] * v + dirs[k][2] * reg.normal;
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                RTCRayHit rh{};
+                rh.ray.org_x = float(o.x), rh.ray.org_y = float(o.y), rh.ray.org_z = float(o.z);
+                rh.ray.dir_x = float(d.x), rh.ray.dir_y = float(d.y), rh.ray.dir_z = float(d.z);
+                rh.ray.tnear = 0.0f;
+                rh.ray.tfar = std::numeric_limits<float>::infinity();
+                rh.ray.mask = 0xFFFFFFFFu;
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(scene, &context, &rh);
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                    sees = true;  // out of the scene
+                    break;
+                }
+                const auto r = static_cast<std::size_t>(m.occluders.region[rh.hit.primID]);
+                const mesh::Region& hit = m.regions[r];
+                // Its front, or the back of a two-sided surface (the region after it).
+                sees = glm::dot(d, hit.normal) < 0.0 ||
+                       (r + 1 < m.regions.size() && m.regions[r + 1].back);
+            }
+            blind[t] = sees ? 0 : 1;
+        }
+    });
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+    return blind;
+}
+
+CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
+    const std::vector<std::uint8_t> blind = blind_texels(m);
+    CoarseLattice L;
+    L.stride = std::max(1, stride);
+    const int k = L.stride;
+    // Node (a, b) sits on texel (a k, b k) of the chart, and texel (i, j) lies between nodes
+    // floor(i / k) and floor(i / k) + 1 on each axis.
+    const std::size_t nr = m.regions.size();
+    L.columns.assign(nr, 0);
+    L.rows.assign(nr, 0);
+    L.slot_base.assign(nr + 1, 0);
+    for (std::size_t r = 0; r < nr; ++r) {
+        const int c = m.regions[r].chart;
+        if (c >= 0) {
+            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(c)];
+            L.columns[r] = (ch.nu - 1 + k - 1) / k + 1;
+            L.rows[r] = (ch.nv - 1 + k - 1) / k + 1;
+        }
+        L.slot_base[r + 1] = L.slot_base[r] + std::int64_t(L.columns[r]) * L.rows[r];
+    }
+    struct Entry {
+        std::int64_t slot;
+        std::int32_t texel;
+        float phi;
+    };
+    std::vector<Entry> entries;
+    entries.reserve(4 * m.texels.size());
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        if (blind[t]) continue;
+        const auto r = static_cast<std::size_t>(m.texels.region[t]);
+        const int i = m.texels.i[t], j = m.texels.j[t];
+        const int a = i / k, b = j / k;
+        const double fx = double(i - a * k) / k, fy = double(j - b * k) / k;
+        const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+        for (int q = 0; q < 4; ++q) {
+            if (w[q] <= 0.0) continue;
+            const std::int64_t slot = L.slot_base[r] + std::int64_t(b + q / 2) * L.columns[r] + (a + q % 2);
+            entries.push_back({slot, static_cast<std::int32_t>(t), float(w[q])});
+        }
+    }
+    // Nodes in slot order (region, then row, then column), each node's texels in texel order.
+    std::stable_sort(entries.begin(), entries.end(),
+                     [](const Entry& x, const Entry& y) { return x.slot < y.slot; });
+    L.slot_node.assign(static_cast<std::size_t>(L.slot_base[nr]), -1);
+    std::vector<std::int64_t> slot_of;
+    for (std::size_t e = 0; e < entries.size(); ++e) {
+        if (e == 0 || entries[e].slot != entries[e - 1].slot) {
+            L.support_first.push_back(static_cast<std::int32_t>(e));
+            L.slot_node[static_cast<std::size_t>(entries[e].slot)] = static_cast<std::int32_t>(slot_of.size());
+            slot_of.push_back(entries[e].slot);
+        }
+        L.support_texel.push_back(entries[e].texel);
+        L.support_phi.push_back(entries[e].phi);
+    }
+    L.support_first.push_back(static_cast<std::int32_t>(entries.size()));
+    const std::size_t nodes = slot_of.size();
+    L.position.resize(nodes);
+    L.region.resize(nodes);
+    L.a.resize(nodes);
+    L.b.resize(nodes);
+    L.weight.resize(nodes);
+    L.radius.resize(nodes);
+    L.whole.resize(nodes);
+    L.quad_point.resize(4 * nodes);
+    L.quad_weight.resize(4 * nodes);
+    const double x = hat_moment_offset(k);
+    const std::size_t whole_count = std::size_t(2 * k - 1) * std::size_t(2 * k - 1);
+    for (std::size_t n = 0; n < nodes; ++n) {
+        const auto first = static_cast<std::size_t>(L.support_first[n]);
+        const auto last = static_cast<std::size_t>(L.support_first[n + 1]);
+        const int region = m.texels.region[static_cast<std::size_t>(L.support_texel[first])];
+        const auto rr = static_cast<std::size_t>(region);
+        const std::int64_t slot = slot_of[n] - L.slot_base[rr];
+        L.region[n] = region;
+        L.a[n] = static_cast<std::int32_t>(slot % L.columns[rr]);
+        L.b[n] = static_cast<std::int32_t>(slot / L.columns[rr]);
+        const mesh::Chart& ch = m.charts[static_cast<std::size_t>(m.regions[rr].chart)];
+        CompensatedSum w;
+        CompensatedSum qw[4];
+        dvec3 c(0.0), qc[4] = {dvec3(0.0), dvec3(0.0), dvec3(0.0), dvec3(0.0)};
+        bool whole = last - first == whole_count;
+        for (std::size_t e = first; e < last; ++e) {
+            const auto t = static_cast<std::size_t>(L.support_texel[e]);
+            const double aw = m.texels.area_m2[t] * double(L.support_phi[e]);
+            w.add(aw);
+            c += aw * m.texels.position[t];
+            whole = whole && mesh::whole_cell(m, t);
+            // The quadrant of the hat it lies in (texels on the node's row or column count
+            // on its low side).
+            const int q = (m.texels.i[t] > L.a[n] * k ? 1 : 0) + (m.texels.j[t] > L.b[n] * k ? 2 : 0);
+            qw[q].add(aw);
+            qc[q] += aw * m.texels.position[t];
+        }
+        L.weight[n] = w.value();
+        c /= w.value();
+        if (whole) {
+            // A whole hat is symmetric: its centroid is the lattice point itself.
+            c = ch.origin + (L.a[n] * k + 0.5) * ch.du + (L.b[n] * k + 0.5) * ch.dv;
+            int q = 0;
+            for (int sb = -1; sb <= 1; sb += 2) {
+                for (int sa = -1; sa <= 1; sa += 2, ++q) {
+                    L.quad_point[4 * n + std::size_t(q)] = c + (sa * x) * ch.du + (sb * x) * ch.dv;
+                    L.quad_weight[4 * n + std::size_t(q)] = 0.25;
+                }
+            }
+        } else {
+            for (std::size_t q = 0; q < 4; ++q) {
+                const double wq = qw[q].value();
+                L.quad_point[4 * n + q] = wq > 0.0 ? qc[q] / wq : c;
+                L.quad_weight[4 * n + q] = wq / w.value();
+            }
+        }
+        L.whole[n] = whole ? 1 : 0;
+        L.position[n] = c;
+        double radius = 0.0;
+        for (std::size_t e = first; e < last; ++e) {
+            const auto t = static_cast<std::size_t>(L.support_texel[e]);
+            radius = std::max(radius, glm::length(m.texels.position[t] - c));
+        }
+        L.radius[n] = radius + 0.5 * glm::length(ch.du + ch.dv);
+    }
+    return L;
+}
+
+void add_interpolated(const CoarseLattice& L, const std::vector<double>& node_H,
+                      std::vector<double>& texel_H) {
+    for (std::size_t n = 0; n < L.size(); ++n) {
+        for (auto e = L.support_first[n]; e < L.support_first[n + 1]; ++e) {
+            const auto k = static_cast<std::size_t>(e);
+            texel_H[static_cast<std::size_t>(L.support_texel[k])] += double(L.support_phi[k]) * node_H[n];
+        }
+    }
+}
+
+struct CoarseTransport::Impl {
+    Impl(const mesh::SceneMesh& mesh, std::shared_ptr<const CoarseLattice> lattice,
+         const mesh::VirtualReceivers& receivers, const Band& band, const BackendOptions& options,
+         const CoarseOptions& coarse_options)
+        : m(mesh), L(std::move(lattice)), recv(receivers), opt(options), co(coarse_options) {
+        device = rtcNewDevice("verbose=0");
+        if (!device) throw std::runtime_error("Embree: rtcNewDevice failed");
+        scene = occluder_scene(device, m.occluders, RTC_BUILD_QUALITY_HIGH);
+        const double diameter = std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
+        offset = 1e-7 * diameter;
+        rays.emplace(scene, offset, opt.shadows, opt.shooter_samples);
+        exchange = ExchangeTable::share(m, opt.pair_culling, opt.exchange);
+        // Per node, where its reflected light goes (patch by patch: its texels are in texel
+        // order, and texels are ordered patch by patch) and what it absorbs.
+        refl_first.push_back(0);
+        absorb_w.resize(L->size());
+        for (std::size_t n = 0; n < L->size(); ++n) {
+            CompensatedSum absorbed;
+            for (auto e = L->support_first[n]; e < L->support_first[n + 1]; ++e) {
+                const auto t = static_cast<std::size_t>(L->support_texel[static_cast<std::size_t>(e)]);
+                const double aw = m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]);
+                const std::int32_t p = m.texels.patch[t];
+                if (refl_patch.size() == static_cast<std::size_t>(refl_first.back()) || refl_patch.back() != p) {
+                    refl_patch.push_back(p);
+                    refl_w.push_back(0.0);
+                }
+                refl_w.back() += band.rho[t] * aw;
+                absorbed.add((1.0 - band.rho[t]) * aw);
+            }
+            absorb_w[n] = absorbed.value();
+            refl_first.push_back(static_cast<std::int32_t>(refl_patch.size()));
+        }
+        build_clusters();
+        unshot.assign(m.patches.size(), 0.0);
+        dH.assign(L->size(), 0.0);
+        stamp.assign(L->size(), 0);
+        dV.assign(recv.size(), 0.0);
+    }
+    ~Impl() {
+        rays.reset();
+        rtcReleaseScene(scene);
+        rtcReleaseDevice(device);
+    }
+    Impl(const Impl&) = delete;
+    Impl& operator=(const Impl&) = delete;
+
+    /// Node n's mean form factor to shooter s, 0 where the node lies behind s. Beside the
+    /// shooter (bounding spheres overlapping) its texels one by one with the CPU reference's
+    /// cell rule; near it the 16-point rule of a whole hat; else its four points.
+    [[nodiscard]] double node_form_factor(std::size_t n, const mesh::Patch& s) const {
+        const dvec3& c = L->position[n];
+        if (glm::dot(c - s.centroid, s.normal) <= offset - L->radius[n]) return 0.0;
+        const int region = L->region[n];
+        const dvec3& nrm = m.regions[static_cast<std::size_t>(region)].normal;
+        const double nf = opt.near_factor;
+        const auto front = [&](const dvec3& q) { return glm::dot(q - s.centroid, s.normal) > offset; };
+        const auto point = [&](const dvec3& q) { return point_form_factor(q, nrm, s); };
+        const double size = std::sqrt(s.shape_area_m2) + L->radius[n];
+        const dvec3 d = c - s.centroid;
+        const double d2 = glm::dot(d, d);
+        double sum = 0.0;
+        if (d2 < kNearReach * kNearReach * size * size && L->whole[n] && d2 >= size * size) {
+            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(m.regions[static_cast<std::size_t>(region)].chart)];
+            const double k = L->stride;
+            for (int ib = 0; ib < 4; ++ib) {
+                const double yb = (ib < 2 ? -1.0 : 1.0) * kJacobiX[ib % 2] * k, wb = kJacobiW[ib % 2];
+                for (int ia = 0; ia < 4; ++ia) {
+                    const double xa = (ia < 2 ? -1.0 : 1.0) * kJacobiX[ia % 2] * k, wa = kJacobiW[ia % 2];
+                    sum += wa * wb * point(c + xa * ch.du + yb * ch.dv);
+                }
+            }
+            return sum;
+        }
+        if (d2 < kNearReach * kNearReach * size * size) {
+            // Texel by texel: the cell rule where the texel is within a few cells of the
+            // shooter (F steep, log-singular at a shared edge), its centroid beyond.
+            const double cell_reach = std::sqrt(s.shape_area_m2);
+            for (auto e = L->support_first[n]; e < L->support_first[n + 1]; ++e) {
+                const auto t = static_cast<std::size_t>(L->support_texel[static_cast<std::size_t>(e)]);
+                const dvec3& r = m.texels.position[t];
+                if (!front(r)) continue;
+                const dvec3 rs = r - s.centroid;
+                double f = 0.0;
+                if (mesh::whole_cell(m, t) && glm::dot(rs, rs) < cell_reach * cell_reach) {
+                    const mesh::Cell cell = mesh::texel_cell(m, t);
+                    f = cell_form_factor(cell.corner, cell.du, cell.dv, nrm, s, nf, kCoarseCellRule);
+                } else {
+                    f = point(r);
+                }
+                sum += m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]) * f;
+            }
+            return sum / L->weight[n];
+        }
+        for (std::size_t q = 4 * n; q < 4 * n + 4; ++q) sum += L->quad_weight[q] * point(L->quad_point[q]);
+        return sum;
+    }
+
+    /// The form factor from a point (normal n) to shooter s: 0 behind its plane, the 6-point
+    /// Gauss rule far from it, the near/far rule of the backends within kGaussReach sqrt(A).
+    [[nodiscard]] double point_form_factor(const dvec3& q, const dvec3& n, const mesh::Patch& s) const {
+        const dvec3 e = q - s.centroid;
+        if (glm::dot(e, s.normal) <= offset) return 0.0;
+        return glm::dot(e, e) > kGaussReach * kGaussReach * s.shape_area_m2
+                   ? form_factor_gauss6(q, n, s.p, s.normal, s.shape_area_m2)
+                   : form_factor(q, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, opt.near_factor);
+    }
+
+    /// A coarse shooter: the patches of one region whose centroids fall in one square of side
+    /// co.cluster_size_m of its plane, in four groups (the quadrants about their centroid),
+    /// each with one visibility target.
+    struct Cluster {
+        int region = -1;
+        int first = 0, count = 0;  ///< its patches: members[first .. first + count)
+        int group_first[5] = {0, 0, 0, 0, 0};  ///< group g: members first + [group_first[g], group_first[g + 1])
+        dvec3 target[4];           ///< area-weighted centroid of each group's patch centroids
+        double group_radius[4] = {0.0, 0.0, 0.0, 0.0};  ///< from target to its farthest patch corner
+        dvec3 centroid{0.0};
+        double radius = 0.0;       ///< from centroid to its farthest patch corner
+    };
+
+    void build_clusters() {
+        const double size = co.cluster_size_m > 0.0 ? co.cluster_size_m : 1e300;
+        for (std::size_t r = 0; r < m.regions.size(); ++r) {
+            const mesh::Region& reg = m.regions[r];
+            std::vector<std::pair<std::pair<long long, long long>, int>> keyed;
+            for (int k = 0; k < reg.patch_count; ++k) {
+                const int p = reg.first_patch + k;
+                const dvec3 d = m.patches[static_cast<std::size_t>(p)].centroid - reg.origin;
+                keyed.push_back({{static_cast<long long>(std::floor(glm::dot(d, reg.u) / size)),
+                                  static_cast<long long>(std::floor(glm::dot(d, reg.v) / size))}, p});
+            }
+            std::stable_sort(keyed.begin(), keyed.end(),
+                             [](const auto& x, const auto& y) { return x.first < y.first; });
+            for (std::size_t a = 0; a < keyed.size();) {
+                std::size_t b = a;
+                while (b < keyed.size() && keyed[b].first == keyed[a].first) ++b;
+                Cluster c;
+                c.region = static_cast<int>(r);
+                c.first = static_cast<int>(members.size());
+                c.count = static_cast<int>(b - a);
+                double area = 0.0;
+                for (std::size_t k = a; k < b; ++k) {
+                    const mesh::Patch& p = m.patches[static_cast<std::size_t>(keyed[k].second)];
+                    c.centroid += p.shape_area_m2 * p.centroid;
+                    area += p.shape_area_m2;
+                }
+                c.centroid /= area;
+                std::vector<int> group[4];
+                for (std::size_t k = a; k < b; ++k) {
+                    const mesh::Patch& p = m.patches[static_cast<std::size_t>(keyed[k].second)];
+                    const dvec3 d = p.centroid - c.centroid;
+                    group[(glm::dot(d, reg.u) > 0.0 ? 1 : 0) + (glm::dot(d, reg.v) > 0.0 ? 2 : 0)].push_back(keyed[k].second);
+                    for (const dvec3& v : p.p) c.radius = std::max(c.radius, glm::length(v - c.centroid));
+                }
+                for (int g = 0; g < 4; ++g) {
+                    c.group_first[g] = static_cast<int>(members.size()) - c.first;
+                    dvec3 t(0.0);
+                    double ga = 0.0;
+                    for (int p : group[g]) {
+                        members.push_back(p);
+                        t += m.patches[static_cast<std::size_t>(p)].shape_area_m2 * m.patches[static_cast<std::size_t>(p)].centroid;
+                        ga += m.patches[static_cast<std::size_t>(p)].shape_area_m2;
+                    }
+                    c.target[g] = ga > 0.0 ? t / ga : c.centroid;
+                    for (int p : group[g]) {
+                        for (const dvec3& v : m.patches[static_cast<std::size_t>(p)].p) {
+                            c.group_radius[g] = std::max(c.group_radius[g], glm::length(v - c.target[g]));
+                        }
+                    }
+                }
+                c.group_first[4] = c.count;
+                clusters.push_back(c);
+                a = b;
+            }
+        }
+        std::size_t most = 0;
+        for (const Cluster& c : clusters) most = std::max(most, static_cast<std::size_t>(c.count));
+        member_dB.assign(most, 0.0);
+    }
+
+    /// One shot's shooter: a cluster, each member's exitance (lm/m^2), and per group the
+    /// four points and flux (lm) that stand for it far away (far_rule).
+    struct Source {
+        const Cluster& cluster;
+        const double* dB;
+        bool far[4] = {false, false, false, false};
+        dvec3 point[4][4];
+        double flux[4] = {0.0, 0.0, 0.0, 0.0};
+    };
+
+    /// Far from a group its emission is the group's flux at four points that match the first
+    /// and second moments of where it leaves (each patch's flux at its centroid plus the
+    /// spread of its triangle, covariance (1/12) sum_i (v_i - c)(v_i - c)^T): the error is of
+    /// third order in the group's size over the distance. Needs flux of one sign.
+    void far_rule(Source& src) const {
+        const Cluster& c = src.cluster;
+        const mesh::Region& reg = m.regions[static_cast<std::size_t>(c.region)];
+        for (int g = 0; g < 4; ++g) {
+            double w = 0.0, wabs = 0.0;
+            dvec3 mean(0.0);
+            for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
+                const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])];
+                const double f = src.dB[k] * p.shape_area_m2;
+                w += f;
+                wabs += std::abs(f);
+                mean += f * p.centroid;
+            }
+            src.flux[g] = w;
+            src.far[g] = w != 0.0 && std::abs(w) >= wabs * (1.0 - 1e-12);
+            if (!src.far[g]) continue;
+            mean /= w;
+            double suu = 0.0, suv = 0.0, svv = 0.0;
+            for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
+                const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])];
+                const double f = src.dB[k] * p.shape_area_m2 / w;
+                const auto add = [&](const dvec3& d, double weight) {
+                    const double du = glm::dot(d, reg.u), dv = glm::dot(d, reg.v);
+                    suu += weight * du * du;
+                    suv += weight * du * dv;
+                    svv += weight * dv * dv;
+                };
+                add(p.centroid - mean, f);
+                for (const dvec3& v : p.p) add(v - p.centroid, f / 12.0);
+            }
+            // Principal axes of the 2 x 2 covariance; points at +-sqrt(2) sigma along each.
+            const double half = 0.5 * (suu - svv), root = std::sqrt(half * half + suv * suv);
+            const double l1 = std::max(0.0, 0.5 * (suu + svv) + root), l2 = std::max(0.0, 0.5 * (suu + svv) - root);
+            const double angle = 0.5 * std::atan2(2.0 * suv, suu - svv);
+            const dvec3 e1 = std::cos(angle) * reg.u + std::sin(angle) * reg.v;
+            const dvec3 e2 = -std::sin(angle) * reg.u + std::cos(angle) * reg.v;
+            const double s1 = std::sqrt(2.0 * l1), s2 = std::sqrt(2.0 * l2);
+            src.point[g][0] = mean + s1 * e1;
+            src.point[g][1] = mean - s1 * e1;
+            src.point[g][2] = mean + s2 * e2;
+            src.point[g][3] = mean - s2 * e2;
+        }
+    }
+
+    /// Irradiance (per lm) at q (normal n) from a point of a surface with normal ns.
+    static double point_kernel(const dvec3& q, const dvec3& n, const dvec3& y, const dvec3& ns) {
+        const dvec3 d = y - q;
+        const double d2 = glm::dot(d, d);
+        const double cos_r = std::max(0.0, glm::dot(n, d)), cos_s = std::max(0.0, -glm::dot(ns, d));
+        return cos_r * cos_s / (kPi * d2 * d2);
+    }
+
+    /// Irradiance at point q (normal n) from the source, each group's form factors summed
+    /// (ff(patch): the receiver's mean form factor to one patch) and counted where a ray from
+    /// q reaches the group's target. A target behind q's plane counts as seen: what lies
+    /// behind it is outside its form factors already.
+    /// Far from a group (kFarGroup times its radius) its four points are used, seen from the
+    /// receiver's own points `rp` (weights rw, count nr: a node's four, or the point itself).
+    template <class FormFactor>
+    double receive(const Source& src, const dvec3& q, const dvec3& n, FormFactor&& ff,
+                   const dvec3* rp, const double* rw, int nr) const {
+        const Cluster& c = src.cluster;
+        const dvec3& ns = m.regions[static_cast<std::size_t>(c.region)].normal;
+        double F[4] = {0.0, 0.0, 0.0, 0.0};
+        for (int g = 0; g < 4; ++g) {
+            const dvec3 e = q - c.target[g];
+            if (src.far[g] && glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
+                double sum = 0.0;
+                for (int r = 0; r < nr; ++r) {
+                    double k = 0.0;
+                    for (const dvec3& y : src.point[g]) k += point_kernel(rp[r], n, y, ns);
+                    sum += rw[r] * k;
+                }
+                F[g] = 0.25 * src.flux[g] * sum;
+                continue;
+            }
+            for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
+                if (src.dB[k] == 0.0) continue;
+                F[g] += src.dB[k] * ff(m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])]);
+            }
+        }
+        if (!opt.shadows) return F[0] + F[1] + F[2] + F[3];
+        const dvec3 org = q + offset * n;
+        double sum = 0.0;
+        for (int g = 0; g < 4; ++g) {
+            if (F[g] == 0.0) continue;
+            const bool seen = glm::dot(c.target[g] - org, n) <= 0.0 || rays->clear(org, c.target[g], true);
+            sum += seen ? F[g] : 0.0;
+        }
+        return sum;
+    }
+
+    /// What a grid point or sensor receives: as receive(), but each patch of the source
+    /// with its own ray (to its centroid). They are what users read, and few.
+    double receive_exactly(const Source& src, const dvec3& q, const dvec3& n) const {
+        const Cluster& c = src.cluster;
+        const dvec3 org = q + offset * n;
+        double sum = 0.0;
+        for (int k = 0; k < c.count; ++k) {
+            if (src.dB[k] == 0.0) continue;
+            const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])];
+            const double f = point_form_factor(q, n, p);
+            if (f == 0.0) continue;
+            const bool seen = !opt.shadows || glm::dot(p.centroid - org, n) <= 0.0 ||
+                              rays->clear(org, p.centroid, true);
+            sum += seen ? src.dB[k] * f : 0.0;
+        }
+        return sum;
+    }
+
+    [[nodiscard]] const dvec3& node_normal(std::size_t n) const {
+        return m.regions[static_cast<std::size_t>(L->region[n])].normal;
+    }
+
+    /// A block of one region's lattice: columns a0..a1, rows b0..b1 (corners included).
+    struct Block {
+        int region, a0, b0, a1, b1;
+    };
+
+    [[nodiscard]] int node_at(int region, int a, int b) const {
+        const auto r = static_cast<std::size_t>(region);
+        return L->slot_node[static_cast<std::size_t>(L->slot_base[r] + std::int64_t(b) * L->columns[r] + a)];
+    }
+
+    const mesh::SceneMesh& m;
+    std::shared_ptr<const CoarseLattice> L;
+    mesh::VirtualReceivers recv;
+    BackendOptions opt;
+    CoarseOptions co;
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    std::optional<ShotRays> rays;
+    std::shared_ptr<const ExchangeTable> exchange;
+    double offset = 1e-7;
+    std::vector<std::int32_t> refl_first, refl_patch;
+    std::vector<double> refl_w, absorb_w;
+    std::vector<double> unshot, dH, dV;
+    std::vector<Cluster> clusters;
+    std::vector<std::int32_t> members;
+    std::vector<double> member_dB;
+    /// stamp[n] == 2 shot + 1: evaluated in this shot; 2 shot + 2: interpolated.
+    std::vector<long long> stamp;
+    long long shot = 0;
+};
+
+CoarseTransport::CoarseTransport(const mesh::SceneMesh& m, std::shared_ptr<const CoarseLattice> lattice,
+                                 const mesh::VirtualReceivers& receivers, const Band& band,
+                                 const BackendOptions& options, const CoarseOptions& coarse)
+    : impl_(std::make_unique<Impl>(m, std::move(lattice), receivers, band, options, coarse)) {
+    node_H_.assign(impl_->L->size(), 0.0);
+    virtual_H_.assign(receivers.size(), 0.0);
+}
+
+CoarseTransport::~CoarseTransport() = default;
+
+void CoarseTransport::set_unshot(std::vector<double> patch_flux) {
+    if (patch_flux.size() != impl_->m.patches.size()) {
+        throw std::logic_error("CoarseTransport::set_unshot: one flux per patch expected");
+    }
+    impl_->unshot = std::move(patch_flux);
+}
+
+std::size_t CoarseTransport::shooters() const { return impl_->clusters.size(); }
+
+std::pair<int, double> CoarseTransport::select_shooter() const {
+    const Impl& im = *impl_;
+    int best = -1;
+    double flux = 0.0;
+    for (std::size_t c = 0; c < im.clusters.size(); ++c) {
+        double sum = 0.0;
+        for (auto k = im.clusters[c].first; k < im.clusters[c].first + im.clusters[c].count; ++k) {
+            sum += std::abs(im.unshot[static_cast<std::size_t>(im.members[static_cast<std::size_t>(k)])]);
+        }
+        if (sum > flux) {
+            flux = sum;
+            best = static_cast<int>(c);
+        }
+    }
+    return {best, flux};
+}
+
+ShotTally CoarseTransport::shoot(int shooter, double omega) {
+    Impl& im = *impl_;
+    const Impl::Cluster& cl = im.clusters[static_cast<std::size_t>(shooter)];
+    // Each member sends omega times its unshot flux and keeps (1 - omega) of it. Flux of
+    // either sign (the thermal band) leaves as two shots, so each has one sign: a closed
+    // scene's scaling (CoarseOptions::closed) is then a ratio of like quantities.
+    std::vector<double> phi(static_cast<std::size_t>(cl.count));
+    bool positive = false, negative = false;
+    for (int k = 0; k < cl.count; ++k) {
+        const auto p = static_cast<std::size_t>(im.members[static_cast<std::size_t>(cl.first + k)]);
+        phi[static_cast<std::size_t>(k)] = omega * im.unshot[p];
+        im.unshot[p] -= phi[static_cast<std::size_t>(k)];
+        positive |= phi[static_cast<std::size_t>(k)] > 0.0;
+        negative |= phi[static_cast<std::size_t>(k)] < 0.0;
+    }
+    ShotTally total;
+    for (const double sign : {1.0, -1.0}) {
+        if (!(sign > 0.0 ? positive : negative)) continue;
+        CompensatedSum shot_flux;
+        for (int k = 0; k < cl.count; ++k) {
+            const auto p = static_cast<std::size_t>(im.members[static_cast<std::size_t>(cl.first + k)]);
+            const double f = phi[static_cast<std::size_t>(k)] * sign > 0.0 ? phi[static_cast<std::size_t>(k)] : 0.0;
+            shot_flux.add(f);
+            im.member_dB[static_cast<std::size_t>(k)] = f / im.m.patches[p].shape_area_m2;
+        }
+        const ShotTally t = shoot_part(shooter, shot_flux.value());
+        total.shot_lm += t.shot_lm;
+        total.arrived_lm += t.arrived_lm;
+        total.absorbed_lm += t.absorbed_lm;
+        total.reflected_lm += t.reflected_lm;
+    }
+    return total;
+}
+
+ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
+    Impl& im = *impl_;
+    const Impl::Cluster& cl = im.clusters[static_cast<std::size_t>(shooter)];
+    const CoarseLattice& L = *im.L;
+    const CoarseOptions& co = im.co;
+    ++im.shot;
+    const long long evaluated = 2 * im.shot + 1, filled = 2 * im.shot + 2;
+    CompensatedSum shot_flux;
+    shot_flux.add(flux);
+    Impl::Source src{cl, im.member_dB.data(), {}, {}, {}};
+    im.far_rule(src);
+
+    // Level by level: the blocks' corners and centres are evaluated together, then each
+    // block is accepted or split in four.
+    std::vector<Impl::Block> blocks, next, accepted;
+    for (std::size_t r = 0; r < im.m.regions.size(); ++r) {
+        if (L.columns[r] == 0 || !im.exchange->can(cl.region, static_cast<int>(r))) continue;
+        blocks.push_back({static_cast<int>(r), 0, 0, L.columns[r] - 1, L.rows[r] - 1});
+    }
+    std::vector<std::int32_t> todo, touched;
+    const auto want = [&](int n) {
+        if (n >= 0 && im.stamp[static_cast<std::size_t>(n)] != evaluated) {
+            im.stamp[static_cast<std::size_t>(n)] = evaluated;
+            todo.push_back(n);
+        }
+    };
+    while (!blocks.empty()) {
+        todo.clear();
+        for (const Impl::Block& bl : blocks) {
+            for (int a : {bl.a0, bl.a1}) {
+                for (int b : {bl.b0, bl.b1}) want(im.node_at(bl.region, a, b));
+            }
+            want(im.node_at(bl.region, (bl.a0 + bl.a1) / 2, (bl.b0 + bl.b1) / 2));
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        parallel_range(todo.size(), [&](std::size_t q) {
+            const auto n = static_cast<std::size_t>(todo[q]);
+            im.dH[n] = im.receive(src, L.position[n], im.node_normal(n),
+                                  [&](const mesh::Patch& p) { return im.node_form_factor(n, p); },
+                                  &L.quad_point[4 * n], &L.quad_weight[4 * n], 4);
+        });
+        times_.form_factor += seconds_since(t0);
+        evaluated_ += static_cast<long long>(todo.size());
+        touched.insert(touched.end(), todo.begin(), todo.end());
+
+        next.clear();
+        for (const Impl::Block& bl : blocks) {
+            if (bl.a1 - bl.a0 <= 1 && bl.b1 - bl.b0 <= 1) continue;  // every node a corner
+            const int am = (bl.a0 + bl.a1) / 2, bm = (bl.b0 + bl.b1) / 2;
+            const int c00 = im.node_at(bl.region, bl.a0, bl.b0), c10 = im.node_at(bl.region, bl.a1, bl.b0);
+            const int c01 = im.node_at(bl.region, bl.a0, bl.b1), c11 = im.node_at(bl.region, bl.a1, bl.b1);
+            const int cm = im.node_at(bl.region, am, bm);
+            bool accept = c00 >= 0 && c10 >= 0 && c01 >= 0 && c11 >= 0 && cm >= 0;
+            if (accept) {
+                const auto h = [&](int n) { return im.dH[static_cast<std::size_t>(n)]; };
+                const auto pos = [&](int n) { return L.position[static_cast<std::size_t>(n)]; };
+                const double diagonal = std::max(glm::length(pos(c11) - pos(c00)), glm::length(pos(c10) - pos(c01)));
+                const dvec3 centre = 0.25 * (pos(c00) + pos(c10) + pos(c01) + pos(c11));
+                const double distance = glm::length(centre - cl.centroid) - 0.5 * diagonal - cl.radius;
+                const double fx = fraction(am, bl.a0, bl.a1), fy = fraction(bm, bl.b0, bl.b1);
+                const double predicted = (1 - fx) * (1 - fy) * h(c00) + fx * (1 - fy) * h(c10) +
+                                         (1 - fx) * fy * h(c01) + fx * fy * h(c11);
+                const double scale = std::max({std::abs(h(c00)), std::abs(h(c10)), std::abs(h(c01)),
+                                               std::abs(h(c11)), std::abs(h(cm))});
+                accept = diagonal <= co.alpha * distance &&
+                         std::abs(h(cm) - predicted) <= co.tolerance * scale;
+            }
+            if (accept) {
+                accepted.push_back(bl);
+                continue;
+            }
+            // Split in four (or two along a side one lattice step wide); children share edges.
+            const int as[3] = {bl.a0, am, bl.a1}, bs[3] = {bl.b0, bm, bl.b1};
+            const int na = bl.a1 - bl.a0 > 1 ? 2 : 1, nb = bl.b1 - bl.b0 > 1 ? 2 : 1;
+            for (int ib = 0; ib < nb; ++ib) {
+                for (int ia = 0; ia < na; ++ia) {
+                    next.push_back({bl.region, na == 2 ? as[ia] : bl.a0, nb == 2 ? bs[ib] : bl.b0,
+                                    na == 2 ? as[ia + 1] : bl.a1, nb == 2 ? bs[ib + 1] : bl.b1});
+                }
+            }
+        }
+        blocks.swap(next);
+    }
+    // Accepted blocks' inner nodes, in block order (deterministic): bilinear from the corners
+    // plus, on each quadrant, the centre node's departure from the bilinear value times a
+    // tent that is 1 there and 0 on the block's edges, so the field stays continuous.
+    for (const Impl::Block& bl : accepted) {
+        const auto h = [&](int a, int b) { return im.dH[static_cast<std::size_t>(im.node_at(bl.region, a, b))]; };
+        const double h00 = h(bl.a0, bl.b0), h10 = h(bl.a1, bl.b0), h01 = h(bl.a0, bl.b1), h11 = h(bl.a1, bl.b1);
+        const int am = (bl.a0 + bl.a1) / 2, bm = (bl.b0 + bl.b1) / 2;
+        const auto bilinear = [&](double fx, double fy) {
+            return (1 - fx) * (1 - fy) * h00 + fx * (1 - fy) * h10 + (1 - fx) * fy * h01 + fx * fy * h11;
+        };
+        const double cx = fraction(am, bl.a0, bl.a1), cy = fraction(bm, bl.b0, bl.b1);
+        const auto tent = [](double f, double c, bool wide) {
+            if (!wide) return 1.0;  // one lattice step (or none) across: the centre is on an edge
+            return f <= c ? f / c : (1 - f) / (1 - c);
+        };
+        const double bump = h(am, bm) - bilinear(cx, cy);
+        for (int b = bl.b0; b <= bl.b1; ++b) {
+            const double fy = fraction(b, bl.b0, bl.b1);
+            for (int a = bl.a0; a <= bl.a1; ++a) {
+                const int n = im.node_at(bl.region, a, b);
+                if (n < 0) continue;
+                long long& st = im.stamp[static_cast<std::size_t>(n)];
+                if (st == evaluated) continue;
+                const double fx = fraction(a, bl.a0, bl.a1);
+                im.dH[static_cast<std::size_t>(n)] =
+                    bilinear(fx, fy) + bump * tent(fx, cx, bl.a1 - bl.a0 > 1) * tent(fy, cy, bl.b1 - bl.b0 > 1);
+                if (st != filled) {
+                    st = filled;
+                    touched.push_back(n);
+                    ++interpolated_;
+                }
+            }
+        }
+    }
+
+    const auto t0 = std::chrono::steady_clock::now();
+    parallel_range(im.recv.size(), [&](std::size_t k) {
+        const dvec3& q = im.recv.position[k];
+        const dvec3& n = im.recv.normal[k];
+        im.dV[k] = im.receive_exactly(src, q, n);
+    });
+    times_.form_factor += seconds_since(t0);
+
+    // In node order, so the sums do not depend on the thread count or the blocks.
+    std::sort(touched.begin(), touched.end());
+    if (co.closed) {
+        CompensatedSum raw;
+        for (const std::int32_t node : touched) {
+            raw.add(im.dH[static_cast<std::size_t>(node)] * L.weight[static_cast<std::size_t>(node)]);
+        }
+        const double shot = shot_flux.value();
+        if (raw.value() != 0.0 && shot / raw.value() > 0.0) {
+            const double scale = shot / raw.value();
+            for (const std::int32_t node : touched) im.dH[static_cast<std::size_t>(node)] *= scale;
+            closure_lm_ += std::abs(shot - raw.value());
+        }
+    }
+    CompensatedSum arrived, absorbed, reflected;
+    for (const std::int32_t node : touched) {
+        const auto n = static_cast<std::size_t>(node);
+        const double h = im.dH[n];
+        if (h == 0.0) continue;
+        node_H_[n] += h;
+        arrived.add(h * L.weight[n]);
+        absorbed.add(h * im.absorb_w[n]);
+        for (auto e = im.refl_first[n]; e < im.refl_first[n + 1]; ++e) {
+            const double r = h * im.refl_w[static_cast<std::size_t>(e)];
+            im.unshot[static_cast<std::size_t>(im.refl_patch[static_cast<std::size_t>(e)])] += r;
+            reflected.add(r);
+        }
+    }
+    for (std::size_t k = 0; k < im.recv.size(); ++k) virtual_H_[k] += im.dV[k];
+    ShotTally tally;
+    tally.shot_lm = shot_flux.value();
+    tally.arrived_lm = arrived.value();
+    tally.absorbed_lm = absorbed.value();
+    tally.reflected_lm = reflected.value();
+    return tally;
+}
+
+double CoarseTransport::unshot_lm() const {
+    CompensatedSum s;
+    for (double u : impl_->unshot) s.add(u);
+    return s.value();
+}
+
+double CoarseTransport::unshot_magnitude_lm() const {
+    CompensatedSum s;
+    for (double u : impl_->unshot) s.add(std::abs(u));
+    return s.value();
+}
+
+}  // namespace exitance::solver

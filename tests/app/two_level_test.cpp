@@ -1,0 +1,99 @@
+// The two-level transport (docs/decisions/0009) on the default office: what the coarse level
+// adds to the texels is continuous (no patch-shaped blocks), and the answer is the texel
+// transport's.
+
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "../support/case_run.h"
+#include "exitance/solver/two_level.h"
+
+namespace exitance {
+namespace {
+
+using testing::solve_case;
+
+/// Floor texels of cases/office under the two desks (x 1.0-2.6 and 3.4-5.0, y 0.6-1.4).
+bool under_a_desk(const glm::dvec3& p) {
+    return p.y > 0.6 && p.y < 1.4 && ((p.x > 1.0 && p.x < 2.6) || (p.x > 3.4 && p.x < 5.0));
+}
+
+TEST(TwoLevel, TheOfficeFloorUnderTheDesksHasNoStepsWhereNoDirectLightFalls) {
+    // Direct light alone (interreflection off): the texels it does not reach at all.
+    const testing::CaseRun direct = solve_case("office/office.toml", "cpu",
+                                               {{"effects.interreflection", "\"off\""}});
+    const testing::CaseRun full = solve_case("office/office.toml", "cpu");
+    const mesh::SceneMesh& m = full.p.mesh;
+    ASSERT_EQ(m.texels.size(), direct.p.mesh.texels.size());
+    ASSERT_GT(full.s.coarse_shots, 0);
+    const std::vector<int> floor = mesh::find_regions(m, "room/floor");
+    ASSERT_EQ(floor.size(), 1u);
+    // Texels of the floor by chart cell; a texel counts where neither it nor any of its
+    // eight neighbours gets direct light (away from a direct shadow edge).
+    std::map<std::pair<int, int>, std::size_t> at;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        if (m.texels.region[t] == floor[0]) at[{m.texels.i[t], m.texels.j[t]}] = t;
+    }
+    const auto dark = [&](int i, int j) {
+        for (int di = -1; di <= 1; ++di) {
+            for (int dj = -1; dj <= 1; ++dj) {
+                const auto it = at.find({i + di, j + dj});
+                if (it == at.end() || direct.s.texel_H[it->second] != 0.0) return false;
+            }
+        }
+        return true;
+    };
+    int pairs = 0;
+    double worst = 0.0;
+    for (const auto& [cell, t] : at) {
+        if (!under_a_desk(m.texels.position[t]) || !dark(cell.first, cell.second)) continue;
+        for (const auto& step : {std::pair{1, 0}, std::pair{0, 1}}) {
+            const auto it = at.find({cell.first + step.first, cell.second + step.second});
+            if (it == at.end() || !dark(it->first.first, it->first.second)) continue;
+            const double a = full.s.texel_H[t], b = full.s.texel_H[it->second];
+            ASSERT_GT(std::min(a, b), 0.0) << "reflected light reaches under the desks";
+            worst = std::max(worst, std::abs(a - b) / std::max(a, b));
+            ++pairs;
+        }
+    }
+    std::printf("office floor under the desks: %d adjacent pairs in direct shadow, largest step %.3g %%\n",
+                pairs, 100.0 * worst);
+    ASSERT_GT(pairs, 100);
+    // The bar: no step above 5 % between neighbours where only reflected light falls.
+    EXPECT_LE(worst, 0.05);
+}
+
+TEST(TwoLevel, TheLatticeHatsSumToOneAtEveryTexelAndTheirWeightsToTheArea) {
+    const testing::CaseRun r = solve_case("office/office.toml", "cpu",
+                                          {{"solver.quality", "\"draft\""}, {"solver.max_shots", "1"}});
+    const mesh::SceneMesh& m = r.p.mesh;
+    const solver::CoarseLattice L = solver::build_coarse_lattice(m, 5);
+    const std::vector<std::uint8_t> blind = solver::blind_texels(m);
+    std::vector<double> sum(m.texels.size(), 0.0);
+    double weights = 0.0;
+    for (std::size_t n = 0; n < L.size(); ++n) {
+        weights += L.weight[n];
+        for (auto e = L.support_first[n]; e < L.support_first[n + 1]; ++e) {
+            sum[static_cast<std::size_t>(L.support_texel[static_cast<std::size_t>(e)])] +=
+                L.support_phi[static_cast<std::size_t>(e)];
+        }
+    }
+    double area = 0.0;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        // The cabinet's floor sees nothing but the cabinet's insides: blind, outside the lattice.
+        EXPECT_NEAR(sum[t], blind[t] ? 0.0 : 1.0, 1e-6);
+        area += blind[t] ? 0.0 : m.texels.area_m2[t];
+    }
+    // The hats are stored as float (1 / stride steps round at 6e-8); the ledger uses the same
+    // floats for the weights and the interpolation, so it closes whatever they round to.
+    EXPECT_NEAR(weights, area, 1e-6 * area);
+    std::size_t blinds = 0;
+    for (std::uint8_t b : blind) blinds += b;
+    EXPECT_GT(blinds, 0u);  // the floor under the cabinet (1.0 x 0.45 m at 0.1 m texels)
+    EXPECT_LT(double(blinds), 0.5 / 0.01 + 20);
+}
+
+}  // namespace
+}  // namespace exitance
