@@ -11,3 +11,7 @@ endif()
 add_executable(exitance_fit_bench fit_bench.cpp)
 target_link_libraries(exitance_fit_bench PRIVATE exitance_app benchmark::benchmark exitance_warnings)
 target_compile_definitions(exitance_fit_bench PRIVATE EXITANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(exitance_solve_bench solve_bench.cpp)
+target_link_libraries(exitance_solve_bench PRIVATE exitance_app exitance::gpu benchmark::benchmark exitance_warnings)
+target_compile_definitions(exitance_solve_bench PRIVATE EXITANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -112,7 +112,7 @@ std::vector<solver::ViewImage> render_views(const Prepared& p, const solver::Sol
 }
 
 std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSettings& settings,
-                                                      std::string& note) {
+                                                      std::string& note, const Workload& work) {
     const std::string& backend = settings.backend;
     note.clear();
     if (backend == "cpu") return solver::make_cpu_backend();
@@ -120,7 +120,29 @@ std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSetting
         gpu::GlOptions go;
         go.item_buffer_size = settings.item_buffer_px;
         auto gl = gpu::make_gl_backend(go);
-        if (backend == "auto") note = "auto: gl";
+        if (backend == "auto") {
+            const std::string device = gl->device();
+            const bool software = device.find("llvmpipe") != std::string::npos ||
+                                  device.find("softpipe") != std::string::npos;
+            if (!software || work.texels == 0) {
+                note = "auto: gl";
+                return gl;
+            }
+            // Measured on 2 cores of this project's CI machine kind (docs/PERFORMANCE.md):
+            // a texel shot costs the cpu reference about kCpuTexelShotS per texel, and gl on
+            // llvmpipe kGlStartS to start plus kGlTexelShotS per texel. Coarse shots run on
+            // the CPU either way.
+            constexpr double kCpuTexelShotS = 2.1e-6, kGlStartS = 1.5, kGlTexelShotS = 1.5e-7;
+            const double shots = double(std::max<std::size_t>(work.texel_shots, 1));
+            const double cpu_s = kCpuTexelShotS * double(work.texels) * shots;
+            const double gl_s = kGlStartS + kGlTexelShotS * double(work.texels) * shots;
+            note = fmt::format("auto: {}, since {} texel shots over {} texels would take about "
+                               "{:.2g} s on cpu and {:.2g} s on gl ({})",
+                               cpu_s <= gl_s ? "cpu" : "gl", work.texel_shots, work.texels,
+                               cpu_s, gl_s, "a software rasteriser");
+            if (cpu_s <= gl_s) return solver::make_cpu_backend();
+            return gl;
+        }
         return gl;
     } catch (const gpu::GlError& e) {
         if (backend == "gl") throw BackendError(std::string("backend gl: ") + e.what());
@@ -131,7 +153,13 @@ std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSetting
 
 solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& info) {
     std::string note;
-    auto backend = make_backend(p.c.solver, note);
+    Workload work;
+    if (p.c.solver.transport == scene::Transport::two_level) {
+        // The luminaires shoot onto the texels; the patches above fine_share are a handful.
+        work.texels = p.mesh.texels.size();
+        work.texel_shots = p.plan.direct.on ? p.c.luminaire_instances().size() : 0;
+    }
+    auto backend = make_backend(p.c.solver, note, work);
     info.version = kVersion;
     info.backend = backend->name();
     info.backend_note = note;

@@ -39,10 +39,10 @@ constexpr double kGaussReach = 4.0;
 /// (CoarseTransport::Impl::far_rule) stand for its patches.
 constexpr double kFarGroup = 4.0;
 /// The cell rule beside a shooter at the coarse level: what a node misjudges there is spread
-/// over its hat's (2 stride - 1)^2 texels, so 1e-3 and 8 x 8 sub-cells suffice.
-constexpr CellRule kCoarseCellRule{3, 1e-3};
+/// over its hat's (2 stride - 1)^2 texels, so 2e-3 and 4 x 4 sub-cells suffice.
+constexpr CellRule kCoarseCellRule{2, 2e-3};
 /// Fewer items than this run on the calling thread: a parallel loop costs more to start.
-constexpr std::size_t kSerialBelow = 32;
+constexpr std::size_t kSerialBelow = 8;
 
 /// The 2 x 2 rule of a whole hat: per axis the weights 1 - |i| / k over i in (-k, k) have
 /// mean 0 and second moment M2 / M0; two points at +-sqrt(M2 / M0) (in texels) match both and
@@ -72,7 +72,7 @@ void parallel_range(std::size_t n, Fn&& fn) {
         for (std::size_t k = 0; k < n; ++k) fn(k);
         return;
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t k = r.begin(); k != r.end(); ++k) fn(k);
                       });
@@ -556,20 +556,31 @@ struct CoarseTransport::Impl {
         return sum;
     }
 
-    /// What a grid point or sensor receives: as receive(), but each patch of the source
-    /// with its own ray (to its centroid). They are what users read, and few.
+    /// What a grid point or sensor receives: as receive(), but the groups within kFarGroup
+    /// radii patch by patch, each patch with its own ray (to its centroid). They are what
+    /// users read, and few; a group's single ray misjudged a sensor beside a cabinet by 0.4 %.
     double receive_exactly(const Source& src, const dvec3& q, const dvec3& n) const {
         const Cluster& c = src.cluster;
+        const dvec3& ns = m.regions[static_cast<std::size_t>(c.region)].normal;
         const dvec3 org = q + offset * n;
+        const auto seen = [&](const dvec3& target) {
+            return !opt.shadows || glm::dot(target - org, n) <= 0.0 || rays->clear(org, target, true);
+        };
         double sum = 0.0;
-        for (int k = 0; k < c.count; ++k) {
-            if (src.dB[k] == 0.0) continue;
-            const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])];
-            const double f = point_form_factor(q, n, p);
-            if (f == 0.0) continue;
-            const bool seen = !opt.shadows || glm::dot(p.centroid - org, n) <= 0.0 ||
-                              rays->clear(org, p.centroid, true);
-            sum += seen ? src.dB[k] * f : 0.0;
+        for (int g = 0; g < 4; ++g) {
+            const dvec3 e = q - c.target[g];
+            if (src.far[g] && glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
+                double k = 0.0;
+                for (const dvec3& y : src.point[g]) k += point_kernel(q, n, y, ns);
+                if (k > 0.0 && seen(c.target[g])) sum += 0.25 * src.flux[g] * k;
+                continue;
+            }
+            for (int i = c.group_first[g]; i < c.group_first[g + 1]; ++i) {
+                if (src.dB[i] == 0.0) continue;
+                const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + i)])];
+                const double f = point_form_factor(q, n, p);
+                if (f != 0.0 && seen(p.centroid)) sum += src.dB[i] * f;
+            }
         }
         return sum;
     }

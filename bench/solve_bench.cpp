@@ -1,0 +1,80 @@
+// Whole solves (load, mesh, shots, gather; no output files): what a user waits for.
+//
+//   BM_Solve/<case>/<transport>/<texel mm>/<backend>   one solve per iteration
+//
+// case 0: cases/office/office.toml, 1: cases/openplan/openplan.toml (scripts/make-openplan.py,
+// ten times the office's area); transport 0: two-level (the default), 1: texel (every shot
+// onto every texel, the transport before docs/decisions/0009); backend 0: cpu, 1: gl.
+// Counters: elements (texels), shots, coarse node values computed, peak RSS (MB), and the
+// workplane's Eavg for a look at what each run computed.
+//
+//   exitance_solve_bench --benchmark_filter='BM_Solve/0/0/' --benchmark_repetitions=3
+//
+// The scaling table of docs/PERFORMANCE.md is BM_Scaling: the office at 100, 50 and 25 mm
+// texels and the open-plan floor at 50 mm, two-level on cpu, all in one run.
+
+#include <string>
+
+#include <sys/resource.h>
+
+#include <benchmark/benchmark.h>
+
+#include "pipeline.h"
+
+namespace {
+
+using namespace exitance;
+
+void solve_once(benchmark::State& state, int which, bool texel, int texel_mm, bool gl) {
+    const char* cases[] = {"/cases/office/office.toml", "/cases/openplan/openplan.toml"};
+    app::RunOptions o;
+    o.overrides = {{"solver.backend", gl ? "\"gl\"" : "\"cpu\""},
+                   {"solver.texel_size_m", std::to_string(texel_mm / 1000.0)}};
+    if (texel) o.overrides.push_back({"solver.transport", "\"texel\""});
+    double shots = 0, evaluated = 0, eavg = 0, texels = 0;
+    for (auto _ : state) {
+        app::Prepared p = app::prepare(std::string(EXITANCE_SOURCE_DIR) + cases[which], o);
+        report::RunInfo info;
+        const solver::Solution s = app::run(p, o, info);
+        shots = double(s.shots);
+        evaluated = double(s.coarse_evaluated);
+        eavg = s.grids.empty() ? 0.0 : s.grids.front().avg_lux;
+        texels = double(p.mesh.texels.size());
+        benchmark::DoNotOptimize(eavg);
+    }
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    state.counters["texels"] = texels;
+    state.counters["shots"] = shots;
+    state.counters["coarse_evaluated"] = evaluated;
+    state.counters["Eavg_lx"] = eavg;
+    state.counters["peak_MB"] = double(usage.ru_maxrss) / 1024.0;
+}
+
+void BM_Solve(benchmark::State& state) {
+    solve_once(state, static_cast<int>(state.range(0)), state.range(1) != 0,
+               static_cast<int>(state.range(2)), state.range(3) != 0);
+}
+BENCHMARK(BM_Solve)
+    ->ArgNames({"case", "texel_transport", "texel_mm", "gl"})
+    ->Args({0, 0, 50, 0})
+    ->Args({0, 0, 50, 1})
+    ->Args({0, 1, 50, 0})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+void BM_Scaling(benchmark::State& state) {
+    solve_once(state, static_cast<int>(state.range(0)), false, static_cast<int>(state.range(1)), false);
+}
+BENCHMARK(BM_Scaling)
+    ->ArgNames({"case", "texel_mm"})
+    ->Args({0, 100})
+    ->Args({0, 50})
+    ->Args({0, 25})
+    ->Args({1, 50})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
