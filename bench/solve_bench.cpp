@@ -4,7 +4,8 @@
 //
 // case 0: cases/office/office.toml, 1: cases/openplan/openplan.toml (scripts/make-openplan.py,
 // ten times the office's area); transport 0: two-level (the default), 1: texel (every shot
-// onto every texel, the transport before docs/decisions/0009); backend 0: cpu, 1: gl.
+// onto every texel, the transport before docs/decisions/0009, on uniform patches); backend
+// 0: cpu, 1: gl.
 // Counters: elements (texels), shots, coarse node values computed, peak RSS (MB), and the
 // workplane's Eavg for a look at what each run computed.
 //
@@ -30,7 +31,12 @@ void solve_once(benchmark::State& state, int which, bool texel, int texel_mm, bo
     app::RunOptions o;
     o.overrides = {{"solver.backend", gl ? "\"gl\"" : "\"cpu\""},
                    {"solver.texel_size_m", std::to_string(texel_mm / 1000.0)}};
-    if (texel) o.overrides.push_back({"solver.transport", "\"texel\""});
+    // The texel transport on uniform patches: its adaptive default refines the office to
+    // 8 940 patches and takes about 12 minutes here (issue 18's figure).
+    if (texel) {
+        o.overrides.push_back({"solver.transport", "\"texel\""});
+        o.overrides.push_back({"solver.adaptive", "false"});
+    }
     double shots = 0, evaluated = 0, eavg = 0, texels = 0;
     for (auto _ : state) {
         app::Prepared p = app::prepare(std::string(EXITANCE_SOURCE_DIR) + cases[which], o);

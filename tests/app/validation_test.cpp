@@ -3,6 +3,7 @@
 // every grid point checked against its closed form. Then gl against cpu on the office.
 
 #include <cmath>
+#include <tuple>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -202,6 +203,43 @@ TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
                 (ha_gl - ha_cpu) / ha_cpu, worst, gl.s.energy.balance_error());
     EXPECT_LT(worst, 0.03);
     EXPECT_LT(gl.s.energy.balance_error(), 1e-4);
+}
+
+TEST(GlAgainstCpu, SensorsBehindAPartitionAgreeWithinOnePercent) {
+    EXITANCE_SKIP_WITHOUT_GL();
+    // A grey room (rho 0.5) split by a two-sided partition 2 m high, the lamp on one side:
+    // the sensors behind the partition see only reflected light (issue 18: gl read 3.1 %
+    // high there before the coarse level was shared by both backends).
+    scene::Case c = testing::grey_case(0.5);
+    c.surfaces.push_back(testing::box("room", glm::dvec3(0), {6, 4, 3}));
+    c.surfaces.push_back(testing::rectangle("partition", {3, 0, 0}, {0, 3, 0}, {0, 0, 2}, true));
+    c.luminaires.push_back(testing::lamp({1.5, 2.0, 2.5}, 3000));
+    for (const auto& [name, x, y] : {std::tuple{"lit", 1.5, 1.0}, std::tuple{"behind", 3.3, 1.0},
+                                     std::tuple{"far", 5.0, 1.0}, std::tuple{"corner", 5.7, 0.3}}) {
+        scene::Sensor s;
+        s.name = name;
+        s.position = {x, y, 0.8};
+        c.sensors.push_back(s);
+    }
+    const mesh::SceneMesh m0 = mesh::build_scene_mesh(c, testing::settings(0.05, 0.5));
+    const solver::EffectPlan plan = solver::plan_effects(c, m0);
+    ASSERT_TRUE(plan.shadows.on);
+    solver::SolveOptions so;
+    so.converge = 1e-3;
+    auto solve = [&](solver::ShootingBackend& b) {
+        mesh::SceneMesh m = m0;
+        return solver::solve(c, m, {}, plan, b, so).sensor_lux;
+    };
+    auto cpu_backend = solver::make_cpu_backend();
+    auto gl_backend = gpu::make_gl_backend();
+    const std::vector<double> cpu = solve(*cpu_backend), gl = solve(*gl_backend);
+    ASSERT_EQ(cpu.size(), 4u);
+    for (std::size_t k = 0; k < cpu.size(); ++k) {
+        std::printf("partition room sensor %s: cpu %.3f lx, gl %.3f lx (%+.2e)\n",
+                    c.sensors[k].name.c_str(), cpu[k], gl[k], gl[k] / cpu[k] - 1.0);
+        EXPECT_GT(cpu[k], 0.0);
+        EXPECT_NEAR(gl[k], cpu[k], 0.01 * cpu[k]) << c.sensors[k].name;
+    }
 }
 
 TEST(GlAgainstCpu, UndersideOfATwoSidedPlateGetsItsReflectedLight) {

@@ -70,6 +70,13 @@ TEST_P(Stability, ClosedRoomsOfReflectanceNearOneConvergeInBoundedShots) {
     }
 }
 
+TEST_P(Stability, AGreyBoxAtQualityNormalHoldsTheFurnaceIdentity) {
+    // Issue 18's closed box (rho 0.7, quality normal): 21 938 shots with the texel transport;
+    // its checks are the furnace mean (1e-3) and the balance.
+    const CaseRun r = run("grey_box_070");
+    EXPECT_GT(r.s.coarse_shots, 0);
+}
+
 TEST_P(Stability, ALampOneMillimetreFromAWallSendsExactlyItsFlux) {
     const CaseRun r = run("lamp_1mm_from_wall");
     // A black room absorbs everything: the solid angles of its texels close to 4 pi
