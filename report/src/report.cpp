@@ -86,6 +86,7 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                   {"fine_shots", s.fine_shots},
                   {"coarse_shots", s.coarse_shots},
                   {"coarse_nodes", s.coarse_nodes},
+                  {"coarse_shooters", s.coarse_shooters},
                   {"coarse_evaluated", s.coarse_evaluated},
                   {"coarse_interpolated", s.coarse_interpolated},
                   {"closure_lm", s.closure_lm}};
@@ -232,10 +233,10 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
                          100.0 * s.unshot_fraction, 100.0 * c.solver.converge));
     }
     if (s.coarse_nodes > 0) {
-        line(fmt::format("transport two-level: {} shots onto the texels, {} onto {} coarse nodes "
-                         "({} node values computed, {} interpolated)",
-                         s.fine_shots, s.coarse_shots, s.coarse_nodes, s.coarse_evaluated,
-                         s.coarse_interpolated));
+        line(fmt::format("transport two-level: {} patch shots onto the texels, {} from {} clusters of "
+                         "patches onto {} coarse nodes ({} node values computed, {} interpolated)",
+                         s.fine_shots, s.coarse_shots, s.coarse_shooters, s.coarse_nodes,
+                         s.coarse_evaluated, s.coarse_interpolated));
     }
     if (!s.overshoot.empty()) line("overshoot " + s.overshoot);
     if (s.thermal.on && !s.thermal.overshoot.empty()) line("overshoot (thermal) " + s.thermal.overshoot);

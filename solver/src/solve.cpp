@@ -271,6 +271,7 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         s.coarse_evaluated += coarse.evaluated();
         s.coarse_interpolated += coarse.interpolated();
         s.closure_lm += coarse.closure_lm();
+        s.coarse_shooters = coarse.shooters();
         add_interpolated(*lattice, coarse.node_H(), out.H);
         for (std::size_t k = 0; k < out.virtual_H.size(); ++k) out.virtual_H[k] += coarse.virtual_H()[k];
         const StageTimes ct = coarse.times();

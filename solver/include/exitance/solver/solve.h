@@ -113,6 +113,7 @@ struct Solution {
     long long fine_shots = 0;           ///< patch shots onto the texels (two-level transport)
     long long coarse_shots = 0;         ///< patch shots onto the coarse nodes
     std::size_t coarse_nodes = 0;       ///< the coarse lattice's nodes (0: texel transport)
+    std::size_t coarse_shooters = 0;    ///< clusters of patches the coarse level shoots from
     long long coarse_evaluated = 0;     ///< node values computed, over all coarse shots
     long long coarse_interpolated = 0;  ///< node values interpolated, over all coarse shots
     /// Closed scenes: sum over coarse shots of |shot - arrived| before the closure scaling
