@@ -3,7 +3,6 @@
 #include "exitance/solver/enclosure.h"
 
 #include <cmath>
-#include <stdexcept>
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
@@ -20,40 +19,6 @@ double radical_inverse(unsigned k) {
     for (; k > 0; k >>= 1, f *= 0.5) x += f * double(k & 1u);
     return x;
 }
-
-class EmbreeScene {
-public:
-    explicit EmbreeScene(const mesh::Occluders& occ) {
-        device_ = rtcNewDevice("verbose=0");
-        if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
-        scene_ = occluder_scene(device_, occ, RTC_BUILD_QUALITY_MEDIUM);
-    }
-    ~EmbreeScene() {
-        rtcReleaseScene(scene_);
-        rtcReleaseDevice(device_);
-    }
-    EmbreeScene(const EmbreeScene&) = delete;
-    EmbreeScene& operator=(const EmbreeScene&) = delete;
-
-    /// The occluder triangle the ray hits first, or -1.
-    [[nodiscard]] long hit(const glm::dvec3& o, const glm::dvec3& d) const {
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        RTCRayHit rh{};
-        rh.ray.org_x = float(o.x), rh.ray.org_y = float(o.y), rh.ray.org_z = float(o.z);
-        rh.ray.dir_x = float(d.x), rh.ray.dir_y = float(d.y), rh.ray.dir_z = float(d.z);
-        rh.ray.tnear = 0.0f;
-        rh.ray.tfar = INFINITY;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene_, &context, &rh);
-        return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1L : long(rh.hit.primID);
-    }
-
-private:
-    RTCDevice device_ = nullptr;
-    RTCScene scene_ = nullptr;
-};
 
 }  // namespace
 

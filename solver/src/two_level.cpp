@@ -83,9 +83,7 @@ void parallel_range(std::size_t n, Fn&& fn) {
 std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
     std::vector<std::uint8_t> blind(m.texels.size(), 0);
     if (m.occluders.region.empty()) return blind;
-    RTCDevice device = rtcNewDevice("verbose=0");
-    if (!device) throw std::runtime_error("Embree: rtcNewDevice failed");
-    RTCScene scene = occluder_scene(device, m.occluders, RTC_BUILD_QUALITY_MEDIUM);
+    const EmbreeScene scene(m.occluders);
     const double offset = 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
     // Sixteen directions over the hemisphere: four at 30 degrees from the normal, four at 60
     // and eight at 80 (a ceiling just above a one-sided panel sees the room only grazing).
@@ -108,21 +106,12 @@ std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
             bool sees = false;
             for (int k = 0; k < kRays && !sees; ++k) {
                 const dvec3 d = dirs[k][0] * u + dirs[k][1] * v + dirs[k][2] * reg.normal;
-                RTCIntersectContext context;
-                rtcInitIntersectContext(&context);
-                RTCRayHit rh{};
-                rh.ray.org_x = float(o.x), rh.ray.org_y = float(o.y), rh.ray.org_z = float(o.z);
-                rh.ray.dir_x = float(d.x), rh.ray.dir_y = float(d.y), rh.ray.dir_z = float(d.z);
-                rh.ray.tnear = 0.0f;
-                rh.ray.tfar = std::numeric_limits<float>::infinity();
-                rh.ray.mask = 0xFFFFFFFFu;
-                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                rtcIntersect1(scene, &context, &rh);
-                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                const long hit_triangle = scene.hit(o, d);
+                if (hit_triangle < 0) {
                     sees = true;  // out of the scene
                     break;
                 }
-                const auto r = static_cast<std::size_t>(m.occluders.region[rh.hit.primID]);
+                const auto r = static_cast<std::size_t>(m.occluders.region[static_cast<std::size_t>(hit_triangle)]);
                 const mesh::Region& hit = m.regions[r];
                 // Its front, or the back of a two-sided surface (the region after it).
                 sees = glm::dot(d, hit.normal) < 0.0 ||
@@ -131,8 +120,6 @@ std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
             blind[t] = sees ? 0 : 1;
         }
     });
-    rtcReleaseScene(scene);
-    rtcReleaseDevice(device);
     return blind;
 }
 
