@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <limits>
 #include <stdexcept>
 
 #include <embree3/rtcore.h>
@@ -27,10 +26,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// A node is near a shooter when its centre is closer than this many times the shooter's
-/// size (sqrt A) plus the node's radius: there its texels are integrated one by one with the
-/// cell rule the CPU reference uses (log-singular beside a shared edge), beyond it the
-/// node's quadrature points suffice.
+/// A node is near a shooting patch when its centre is closer than this many times the
+/// patch's size (sqrt A) plus the node's radius: there the 16-point rule of a whole hat, or,
+/// where their bounding spheres overlap (or the hat is cut by the region's edge), the node's
+/// texels one by one with the CPU reference's cell rule (F is log-singular beside a shared
+/// edge); beyond it the node's four quadrature points suffice.
 constexpr double kNearReach = 2.0;
 /// Beyond this many sqrt(A) from a shooter's centroid a coarse point uses the 6-point Gauss
 /// rule (form_factor_gauss6: 1.3e-4 at worst there) instead of the contour integral.
