@@ -16,8 +16,6 @@
 
 #include <string>
 
-#include <sys/resource.h>
-
 #include <benchmark/benchmark.h>
 
 #include "pipeline.h"
@@ -48,13 +46,11 @@ void solve_once(benchmark::State& state, int which, bool texel, int texel_mm, bo
         texels = double(p.mesh.texels.size());
         benchmark::DoNotOptimize(eavg);
     }
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
     state.counters["texels"] = texels;
     state.counters["shots"] = shots;
     state.counters["coarse_evaluated"] = evaluated;
     state.counters["Eavg_lx"] = eavg;
-    state.counters["peak_MB"] = double(usage.ru_maxrss) / 1024.0;
+    state.counters["peak_MB"] = report::peak_memory_mb();
 }
 
 void BM_Solve(benchmark::State& state) {

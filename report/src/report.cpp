@@ -51,6 +51,12 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
     std::filesystem::rename(tmp, path);
 }
 
+double peak_memory_mb() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return double(usage.ru_maxrss) / 1024.0;  // Linux reports ru_maxrss in KiB
+}
+
 json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::EffectPlan& plan,
                   const solver::Solution& s, const RunInfo& info) {
     json j;
@@ -95,10 +101,7 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                    {"escaped_lm", s.energy.escaped_lm},
                    {"unshot_lm", s.energy.unshot_lm},
                    {"balance_error", s.energy.balance_error()}};
-    // Peak resident memory of the process so far (Linux reports ru_maxrss in KiB).
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    j["memory_mb"] = double(usage.ru_maxrss) / 1024.0;
+    j["memory_mb"] = peak_memory_mb();
     const Timing& t = info.timing;
     j["timing_s"] = {{"load", t.load},     {"mesh", t.mesh},     {"direct", t.direct},
                      {"solve", t.solve},   {"gather", t.gather}, {"report", t.report},

@@ -70,7 +70,7 @@ public:
         vH_.assign(recv_.size(), 0.0);
         vF_.assign(recv_.size(), 0.0);
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
-        offset_ = 1e-7 * diameter_;
+        offset_ = ray_offset(mesh);
         set_patches(mesh, band);
         exchange_ = ExchangeTable::share(mesh, options.pair_culling, options.exchange);
         build_embree();

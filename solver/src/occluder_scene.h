@@ -2,10 +2,12 @@
 /// The one place an Embree scene is built from the occluder triangles (the CPU backend's
 /// visibility, the coarse level and the enclosure probe share it).
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include <embree3/rtcore.h>
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
 #include "exitance/mesh/scene_mesh.h"
@@ -38,14 +40,21 @@ inline RTCScene occluder_scene(RTCDevice device, const mesh::Occluders& occ,
     return scene;
 }
 
+/// How far off a surface a visibility ray starts: 1e-7 of the scene's diagonal (every CPU
+/// ray caster uses it, so a texel, a node and a grid point leave their surface alike).
+inline double ray_offset(const mesh::SceneMesh& m) {
+    return 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
+}
+
 /// A device and scene of the occluders, for first-hit rays (the enclosure probe, blind texels).
 class EmbreeScene {
 public:
-    explicit EmbreeScene(const mesh::Occluders& occ) {
+    explicit EmbreeScene(const mesh::Occluders& occ, RTCBuildQuality quality = RTC_BUILD_QUALITY_MEDIUM) {
         device_ = rtcNewDevice("verbose=0");
         if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
-        scene_ = occluder_scene(device_, occ, RTC_BUILD_QUALITY_MEDIUM);
+        scene_ = occluder_scene(device_, occ, quality);
     }
+    [[nodiscard]] RTCScene scene() const { return scene_; }
     ~EmbreeScene() {
         rtcReleaseScene(scene_);
         rtcReleaseDevice(device_);

@@ -251,7 +251,7 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         // The coarse level takes over the unshot flux of every patch.
         CoarseOptions co;
         co.cluster_size_m = options.two_level.cluster_size_m;
-        co.closed = escape_fraction() < 1e-4;  // as Enclosure::closed()
+        co.closed = escape_fraction() < Enclosure::kClosedBelow;
         CoarseTransport coarse(m, lattice, receivers, out.band, bo, co);
         std::vector<double> flux;
         backend.read_patch_unshot(flux);

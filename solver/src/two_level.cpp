@@ -84,7 +84,7 @@ std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
     std::vector<std::uint8_t> blind(m.texels.size(), 0);
     if (m.occluders.region.empty()) return blind;
     const EmbreeScene scene(m.occluders);
-    const double offset = 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
+    const double offset = ray_offset(m);
     // Sixteen directions over the hemisphere: four at 30 degrees from the normal, four at 60
     // and eight at 80 (a ceiling just above a one-sided panel sees the room only grazing).
     constexpr int kRays = 16;
@@ -261,13 +261,9 @@ struct CoarseTransport::Impl {
     Impl(const mesh::SceneMesh& mesh, std::shared_ptr<const CoarseLattice> lattice,
          const mesh::VirtualReceivers& receivers, const Band& band, const BackendOptions& options,
          const CoarseOptions& coarse_options)
-        : m(mesh), L(std::move(lattice)), recv(receivers), opt(options), co(coarse_options) {
-        device = rtcNewDevice("verbose=0");
-        if (!device) throw std::runtime_error("Embree: rtcNewDevice failed");
-        scene = occluder_scene(device, m.occluders, RTC_BUILD_QUALITY_HIGH);
-        const double diameter = std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
-        offset = 1e-7 * diameter;
-        rays.emplace(scene, offset, opt.shadows, opt.shooter_samples);
+        : m(mesh), L(std::move(lattice)), recv(receivers), opt(options), co(coarse_options),
+          scene(m.occluders, RTC_BUILD_QUALITY_HIGH), offset(ray_offset(m)) {
+        rays.emplace(scene.scene(), offset, opt.shadows, opt.shooter_samples);
         exchange = ExchangeTable::share(m, opt.pair_culling, opt.exchange);
         // Per node, where its reflected light goes (patch by patch: its texels are in texel
         // order, and texels are ordered patch by patch) and what it absorbs.
@@ -295,13 +291,6 @@ struct CoarseTransport::Impl {
         stamp.assign(L->size(), 0);
         dV.assign(recv.size(), 0.0);
     }
-    ~Impl() {
-        rays.reset();
-        rtcReleaseScene(scene);
-        rtcReleaseDevice(device);
-    }
-    Impl(const Impl&) = delete;
-    Impl& operator=(const Impl&) = delete;
 
     /// Node n's mean form factor to shooter s, 0 where the node lies behind s. Beside the
     /// shooter (bounding spheres overlapping) its texels one by one with the CPU reference's
@@ -591,11 +580,10 @@ struct CoarseTransport::Impl {
     mesh::VirtualReceivers recv;
     BackendOptions opt;
     CoarseOptions co;
-    RTCDevice device = nullptr;
-    RTCScene scene = nullptr;
+    EmbreeScene scene;  ///< before rays, which hold its scene
+    double offset;
     std::optional<ShotRays> rays;
     std::shared_ptr<const ExchangeTable> exchange;
-    double offset = 1e-7;
     std::vector<std::int32_t> refl_first, refl_patch;
     std::vector<double> refl_w, absorb_w;
     std::vector<double> unshot, dH, dV;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include <glm/common.hpp>
+
 #include <gtest/gtest.h>
 
 #include "../support/case_run.h"
@@ -89,10 +91,26 @@ TEST(TwoLevel, TheLatticeHatsSumToOneAtEveryTexelAndTheirWeightsToTheArea) {
     // The hats are stored as float (1 / stride steps round at 6e-8); the ledger uses the same
     // floats for the weights and the interpolation, so it closes whatever they round to.
     EXPECT_NEAR(weights, area, 1e-6 * area);
-    std::size_t blinds = 0;
-    for (std::uint8_t b : blind) blinds += b;
-    EXPECT_GT(blinds, 0u);  // the floor under the cabinet (1.0 x 0.45 m at 0.1 m texels)
-    EXPECT_LT(double(blinds), 0.5 / 0.01 + 20);
+    // Blind is exactly the floor under the cabinet (a closed box with no bottom): its
+    // footprint from the cabinet's own corners, give or take one texel at its edges.
+    glm::dvec3 lo(1e30), hi(-1e30);
+    for (const int k : mesh::find_regions(m, "cabinet/body")) {
+        for (const glm::dvec3& p : mesh::region_corners(m, k)) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
+    const double texel = r.p.c.solver.texel_size_m;
+    const double footprint = (hi.x - lo.x) * (hi.y - lo.y);
+    const double inner = (hi.x - lo.x - 2 * texel) * (hi.y - lo.y - 2 * texel);
+    const std::vector<int> floor = mesh::find_regions(m, "room/floor");
+    double blind_area = 0.0;
+    for (std::size_t t = 0; t < m.texels.size(); ++t) {
+        if (!blind[t]) continue;
+        const glm::dvec3& p = m.texels.position[t];
+        EXPECT_EQ(m.texels.region[t], floor.at(0));
+        EXPECT_TRUE(p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y) << p.x << ", " << p.y;
+        blind_area += m.texels.area_m2[t];
+    }
+    EXPECT_GE(blind_area, inner);
+    EXPECT_LE(blind_area, footprint);
 }
 
 }  // namespace

@@ -34,6 +34,9 @@ struct RunInfo {
     Timing timing;
 };
 
+/// The process's peak resident memory so far (MB): summary.json's memory_mb.
+double peak_memory_mb();
+
 /// The summary.json object.
 nlohmann::json summary_json(const scene::Case& c, const mesh::SceneMesh& m,
                             const solver::EffectPlan& plan, const solver::Solution& s,

@@ -15,7 +15,8 @@ struct Enclosure {
     }
     /// Closed: not one ray in ten thousand gets out (a shared edge may let a ray slip through
     /// in float; an opening of 1e-4 of the view is already a stiff, nearly singular problem).
-    [[nodiscard]] bool closed() const { return rays > 0 && escape_fraction() < 1e-4; }
+    static constexpr double kClosedBelow = 1e-4;
+    [[nodiscard]] bool closed() const { return rays > 0 && escape_fraction() < kClosedBelow; }
 };
 
 /// Casts `rays_per_patch` cosine-distributed rays (a deterministic Hammersley set) from the
