@@ -115,13 +115,14 @@ int cmd_check(const CommonArgs& a) {
     for (scene::Quality q : {scene::Quality::draft, scene::Quality::normal, scene::Quality::high}) {
         const scene::SolverSettings ps = scene::preset(q);
         std::printf("  preset %-7s texel_size_m %-6g patch_size_m %-5g converge %-7g "
-                    "shooter_samples %-2d refine_cv %g\n",
+                    "shooter_samples %-2d refine_cv %-4g refine_effect %g\n",
                     scene::to_string(q), ps.texel_size_m, ps.patch_size_m, ps.converge,
-                    ps.shooter_samples, ps.refine_cv);
+                    ps.shooter_samples, ps.refine_cv, ps.refine_effect);
     }
     std::printf("  in use         texel_size_m %-6g patch_size_m %-5g converge %-7g "
-                "shooter_samples %-2d refine_cv %g adaptive %s max_shots %lld backend %s\n",
-                s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples, s.refine_cv,
+                "shooter_samples %-2d refine_cv %-4g refine_effect %g adaptive %s max_shots %lld "
+                "backend %s\n",
+                s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples, s.refine_cv, s.refine_effect,
                 s.adaptive ? "true" : "false", static_cast<long long>(s.max_shots),
                 s.backend.c_str());
     auto effect = [](const char* n, const solver::EffectDecision& d) {

@@ -177,6 +177,7 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     so.two_level.cluster_size_m = 2.0 * p.c.solver.patch_size_m;
     so.refine.enabled = p.c.solver.adaptive;
     so.refine.cv = p.c.solver.refine_cv;
+    so.refine.effect = so.two_level.enabled ? p.c.solver.refine_effect : 0.0;
     so.refine.start_size_m = p.c.solver.patch_size_m;
     so.refine.min_size_m = std::min(p.c.solver.patch_size_m, 3.0 * p.c.solver.texel_size_m);
     so.refine.max_size_m = 2.0 * p.c.solver.patch_size_m;

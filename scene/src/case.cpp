@@ -19,6 +19,7 @@ SolverSettings preset(Quality q) {
             s.shooter_samples = 1;
             s.item_buffer_px = 256;
             s.refine_cv = 0.3;
+            s.refine_effect = 3e-3;
             s.coarse_spacing_m = 0.5;
             break;
         case Quality::normal:
@@ -28,6 +29,7 @@ SolverSettings preset(Quality q) {
             s.shooter_samples = 4;
             s.item_buffer_px = 512;
             s.refine_cv = 0.15;
+            s.refine_effect = 1e-3;
             s.coarse_spacing_m = 0.25;
             break;
         case Quality::high:
@@ -37,6 +39,7 @@ SolverSettings preset(Quality q) {
             s.shooter_samples = 16;
             s.item_buffer_px = 1024;
             s.refine_cv = 0.1;
+            s.refine_effect = 3e-4;
             s.coarse_spacing_m = 0.125;
             break;
     }

@@ -496,7 +496,7 @@ private:
         std::optional<bool> adaptive;
         std::optional<std::int64_t> max_shots;
         std::optional<int> shooter_samples;
-        std::optional<double> near_factor, refine_cv;
+        std::optional<double> near_factor, refine_cv, refine_effect;
         std::optional<int> item_buffer_px;
         std::optional<ThermalReference> thermal_reference;
         std::optional<EffectMode> overshoot;
@@ -508,7 +508,7 @@ private:
             t, s,
             {"backend", "quality", "texel_size_m", "patch_size_m", "adaptive", "converge",
              "max_shots", "shooter_samples", "near_factor", "item_buffer_px", "refine_cv",
-             "thermal_reference", "overshoot", "transport", "coarse_spacing_m", "fine_share"},
+             "refine_effect", "thermal_reference", "overshoot", "transport", "coarse_spacing_m", "fine_share"},
             [&](const toml::key& key, const toml::node& v) {
                 const std::string_view k = key.str();
                 if (k == "backend") {
@@ -532,6 +532,8 @@ private:
                     near_factor = r_.number(v, s, k, kPositive);
                 } else if (k == "refine_cv") {
                     refine_cv = r_.number(v, s, k, kPositive);
+                } else if (k == "refine_effect") {
+                    refine_effect = r_.number(v, s, k, kNonNegative);
                 } else if (k == "item_buffer_px") {
                     item_buffer_px = static_cast<int>(r_.integer(v, s, k, 16, 8192));
                 } else if (k == "overshoot") {
@@ -561,6 +563,7 @@ private:
         out.near_factor = near_factor.value_or(out.near_factor);
         out.item_buffer_px = item_buffer_px.value_or(out.item_buffer_px);
         out.refine_cv = refine_cv.value_or(out.refine_cv);
+        out.refine_effect = refine_effect.value_or(out.refine_effect);
         out.thermal_reference = thermal_reference.value_or(out.thermal_reference);
         out.overshoot = overshoot.value_or(out.overshoot);
         out.transport = transport.value_or(out.transport);

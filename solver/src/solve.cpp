@@ -37,33 +37,27 @@ Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan&
     return band;
 }
 
-/// Refinement rounds at one checkpoint: split patches above the CV threshold (to half their
-/// size, down to min_size_m), and in the first round coarsen patches at or above the starting
-/// size whose CV is below a quarter of it (to twice their size, up to max_size_m), until no
-/// face changes. Returns, per texel of the new order, its index before (empty: no change).
-std::vector<std::int32_t> refine(mesh::SceneMesh& m, std::vector<double>& H,
-                                 const RefineOptions& o, bool coarsen, int& rounds) {
+/// Refinement rounds at one checkpoint: `scale_of(p, field, round)` says what to multiply
+/// patch p's size by (0.5 splits, 2 merges, 1 keeps); rounds repeat until no face changes.
+/// `field` (per texel) follows the texels into each new order. Returns, per texel of the new
+/// order, its index before (empty: no change).
+std::vector<std::int32_t> refine(
+    mesh::SceneMesh& m, std::vector<double>& field, const RefineOptions& o,
+    const std::function<double(std::size_t, const std::vector<double>&, int)>& scale_of,
+    int& rounds) {
     std::vector<std::int32_t> total;
     for (int round = 0; round < o.max_rounds; ++round) {
         // repatch clamps the sizes to [min_size_m, max_size_m]: a patch already at a bound
         // changes nothing there.
         std::vector<double> scale(m.patches.size(), 1.0);
-        for (std::size_t p = 0; p < m.patches.size(); ++p) {
-            const double cv = patch_cv(m, H, p);
-            if (cv > o.cv) {
-                scale[p] = 0.5;
-            } else if (coarsen && round == 0 && cv < 0.25 * o.cv &&
-                       mesh::size_field_at(m, static_cast<int>(p)) >= o.start_size_m) {
-                scale[p] = 2.0;
-            }
-        }
+        for (std::size_t p = 0; p < m.patches.size(); ++p) scale[p] = scale_of(p, field, round);
         int changed = 0;
         const std::vector<std::int32_t> old = mesh::repatch(m, scale, o.min_size_m, o.max_size_m, &changed);
         if (changed == 0) break;
         ++rounds;
-        std::vector<double> h2(old.size());
-        for (std::size_t t = 0; t < old.size(); ++t) h2[t] = H[static_cast<std::size_t>(old[t])];
-        H.swap(h2);
+        std::vector<double> f2(old.size());
+        for (std::size_t t = 0; t < old.size(); ++t) f2[t] = field[static_cast<std::size_t>(old[t])];
+        field.swap(f2);
         if (total.empty()) {
             total = old;
         } else {
@@ -75,6 +69,37 @@ std::vector<std::int32_t> refine(mesh::SceneMesh& m, std::vector<double>& H,
         }
     }
     return total;
+}
+
+/// Energy-density refinement (the texel transport): split patches above the CV threshold
+/// (to half their size, down to min_size_m), and in the first round coarsen patches at or
+/// above the starting size whose CV is below a quarter of it (to twice their size, up to
+/// max_size_m).
+std::vector<std::int32_t> refine_by_cv(mesh::SceneMesh& m, std::vector<double>& H,
+                                       const RefineOptions& o, bool coarsen, int& rounds) {
+    const auto scale_of = [&](std::size_t p, const std::vector<double>& h, int round) {
+        const double cv = patch_cv(m, h, p);
+        if (cv > o.cv) return 0.5;
+        if (coarsen && round == 0 && cv < 0.25 * o.cv &&
+            mesh::size_field_at(m, static_cast<int>(p)) >= o.start_size_m) {
+            return 2.0;
+        }
+        return 1.0;
+    };
+    return refine(m, H, o, scale_of, rounds);
+}
+
+/// Refinement judged by its effect on the answer (the two-level transport): split patches
+/// whose exitance, shot as uniform, would move some receiver by more than o.effect of its
+/// `reference` irradiance (patch_effect); never coarsen.
+std::vector<std::int32_t> refine_by_effect(mesh::SceneMesh& m, std::vector<double>& exitance,
+                                           const RefineOptions& o,
+                                           const mesh::VirtualReceivers& receivers,
+                                           const std::vector<double>& reference, int& rounds) {
+    const auto scale_of = [&](std::size_t p, const std::vector<double>& mx, int) {
+        return patch_effect(m, mx, p, receivers, reference) > o.effect ? 0.5 : 1.0;
+    };
+    return refine(m, exitance, o, scale_of, rounds);
 }
 
 }  // namespace
@@ -91,6 +116,41 @@ double patch_cv(const mesh::SceneMesh& m, const std::vector<double>& texel_H, st
     const double mean = ha.value() / pa.area_m2;
     const double var = std::max(0.0, h2a.value() / pa.area_m2 - mean * mean);
     return mean > 0.0 ? std::sqrt(var) / mean : 0.0;
+}
+
+double patch_effect(const mesh::SceneMesh& m, const std::vector<double>& exitance, std::size_t p,
+                    const mesh::VirtualReceivers& receivers, const std::vector<double>& reference) {
+    const mesh::Patch& pa = m.patches[p];
+    CompensatedSum flux;
+    glm::dvec3 c(0.0);
+    for (int k = 0; k < pa.texel_count; ++k) {
+        const std::size_t t = static_cast<std::size_t>(pa.first_texel + k);
+        flux.add(exitance[t] * m.texels.area_m2[t]);
+        c += m.texels.area_m2[t] * m.texels.position[t];
+    }
+    if (pa.area_m2 <= 0.0) return 0.0;
+    c /= pa.area_m2;
+    const double mean = flux.value() / pa.area_m2;
+    glm::dvec3 m1(0.0);
+    for (int k = 0; k < pa.texel_count; ++k) {
+        const std::size_t t = static_cast<std::size_t>(pa.first_texel + k);
+        m1 += (exitance[t] - mean) * m.texels.area_m2[t] * (m.texels.position[t] - c);
+    }
+    const double moment = glm::length(m1);
+    if (moment == 0.0) return 0.0;
+    double worst = 0.0;
+    for (std::size_t r = 0; r < receivers.size(); ++r) {
+        const glm::dvec3 d = receivers.position[r] - c;
+        const double dist = glm::length(d);
+        if (dist <= 0.0 || reference[r] <= 0.0) continue;
+        const double cs = glm::dot(pa.normal, d) / dist, cr = -glm::dot(receivers.normal[r], d) / dist;
+        if (cs <= 0.0 || cr <= 0.0) continue;
+        const double ss = std::sqrt(std::max(0.0, 1.0 - cs * cs));
+        const double sr = std::sqrt(std::max(0.0, 1.0 - cr * cr));
+        const double grad = (2.0 * cs * cr + cr * ss + cs * sr) / (std::numbers::pi * dist * dist * dist);
+        worst = std::max(worst, moment * grad / reference[r]);
+    }
+    return worst;
 }
 
 void CompensatedSum::add(double x) {
@@ -160,18 +220,34 @@ Overshoot plan_overshoot(const OvershootOptions& o, const mesh::SceneMesh& m, co
     return ov;
 }
 
+/// The two-level transport's coarse lattice, built on first use: after the first band's
+/// refinement checkpoint, since its supports name texels in the mesh's order.
+struct LatticeCache {
+    bool on = false;  ///< the two-level transport (else the texel transport)
+    int stride = 1;
+    std::shared_ptr<const CoarseLattice> lattice;
+    const std::shared_ptr<const CoarseLattice>& get(const mesh::SceneMesh& m, Solution& s) {
+        if (!lattice) {
+            lattice = std::make_shared<const CoarseLattice>(build_coarse_lattice(m, stride));
+            s.coarse_nodes = lattice->size();
+        }
+        return lattice;
+    }
+};
+
 /// One band through the shooting loop: its point sources first, then the patch with the
 /// largest unshot flux in magnitude until the sum of |unshot| is at most converge times the
 /// sum of |emission| (max_shots counts every band's shots). With `refine_mesh` the mesh is
-/// refined at the two checkpoints and the band rebuilt from `make` for the new texel order.
-/// With a `lattice` (the two-level transport) patch shots go onto the texels only while the
+/// refined at the two checkpoints and the band rebuilt from `make` for the new texel order;
+/// under the two-level transport once, after the direct light, by effect (refine_by_effect).
+/// With `two_level.on` patch shots go onto the texels only while the
 /// patch holds at least two_level.fine_share of the band's flux; the rest of the band is shot
 /// onto the lattice's nodes (CoarseTransport) and interpolated to the texels.
 BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, mesh::SceneMesh& m,
                        const mesh::VirtualReceivers& receivers,
                        const std::vector<PointSource>& points, ShootingBackend& backend,
                        const SolveOptions& options, const BackendOptions& bo,
-                       const std::shared_ptr<const CoarseLattice>& lattice, bool refine_mesh,
+                       LatticeCache& two_level, bool refine_mesh,
                        const std::function<double()>& escape_fraction, const Progress& progress,
                        Solution& s) {
     BandOutcome out;
@@ -212,9 +288,26 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         const auto tr = std::chrono::steady_clock::now();
         std::vector<double> H, vH;
         backend.read_irradiance(H, vH);
-        // Where the band emits less than nothing, H is signed: its spread is what matters.
-        for (double& h : H) h = std::abs(h);
-        const std::vector<std::int32_t> old = refine(m, H, ro, coarsen, s.refine_rounds);
+        std::vector<std::int32_t> old;
+        if (two_level.on) {
+            // The answer is what grids and sensors read; with none there is nothing to judge
+            // a split by. A receiver in the dark is weighed against a tenth of the mean.
+            if (!vH.empty()) {
+                std::vector<double> exitance(H.size());
+                for (std::size_t t = 0; t < H.size(); ++t) {
+                    exitance[t] = std::abs(out.band.emission[t] + out.band.rho[t] * H[t]);
+                }
+                CompensatedSum sum;
+                for (double h : vH) sum.add(std::abs(h));
+                const double floor = 0.1 * sum.value() / static_cast<double>(vH.size());
+                for (double& h : vH) h = std::max(std::abs(h), floor);
+                old = refine_by_effect(m, exitance, ro, receivers, vH, s.refine_rounds);
+            }
+        } else {
+            // Where the band emits less than nothing, H is signed: its spread is what matters.
+            for (double& h : H) h = std::abs(h);
+            old = refine_by_cv(m, H, ro, coarsen, s.refine_rounds);
+        }
         if (!old.empty()) {
             out.band = make(m);
             backend.repatch(m, out.band, old);
@@ -228,11 +321,13 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     const double target = options.converge * total;
     if (refine_mesh && out.shots > 0) checkpoint(true);
     double unshot = backend.unshot_magnitude_lm();
-    const double fine_flux = lattice ? options.two_level.fine_share * total : 0.0;
+    const double fine_flux = two_level.on ? options.two_level.fine_share * total : 0.0;
     bool stopped = false;
     while (unshot > target && s.shots < options.max_shots) {
         if (refine_mesh && checkpoints_done == 0 && out.shots >= emitters) checkpoint(true);
-        if (refine_mesh && checkpoints_done == 1 && unshot <= 10.0 * target) checkpoint(false);
+        if (refine_mesh && !two_level.on && checkpoints_done == 1 && unshot <= 10.0 * target) {
+            checkpoint(false);
+        }
         const auto [patch, flux] = backend.select_shooter();
         if (patch < 0 || flux == 0.0 || std::abs(flux) < fine_flux) break;
         // Over-relaxation: omega times the unshot flux leaves, (1 - omega) of it stays behind.
@@ -247,7 +342,8 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     }
     backend.read_irradiance(out.H, out.virtual_H);
     double unshot_signed = backend.unshot_lm();
-    if (lattice && !stopped && unshot > target && s.shots < options.max_shots) {
+    if (two_level.on && !stopped && unshot > target && s.shots < options.max_shots) {
+        const std::shared_ptr<const CoarseLattice>& lattice = two_level.get(m, s);
         // The coarse level takes over the unshot flux of every patch.
         CoarseOptions co;
         co.cluster_size_m = options.two_level.cluster_size_m;
@@ -293,7 +389,7 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
                            const mesh::VirtualReceivers& receivers,
                            const std::vector<PointSource>& points, ShootingBackend& backend,
                            const SolveOptions& options, const BackendOptions& bo,
-                           const std::shared_ptr<const CoarseLattice>& lattice, bool refine_mesh,
+                           LatticeCache& two_level, bool refine_mesh,
                            const std::function<double()>& escape_fraction,
                            const Progress& progress, Solution& s) {
     BandOutcome out;
@@ -302,7 +398,7 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
     for (int channel : {1, 0, 2}) {
         const bool first = channel == 1;  // green refines the mesh for all three
         const auto make = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan, channel); };
-        BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo, lattice,
+        BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo, two_level,
                                     refine_mesh && first, escape_fraction, progress, s);
         const double w = scene::kLuminousWeights[channel];
         if (first) {
@@ -345,14 +441,10 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     bo.shadows = plan.shadows.on;
     // One pair-culling table for every band and channel: refinement keeps the regions.
     if (bo.pair_culling && !bo.exchange) bo.exchange = std::make_shared<const ExchangeTable>(m);
-    // The two-level transport meshes no further: its coarse nodes, not the patches, carry
-    // the light that does not make detail (docs/decisions/0009).
-    std::shared_ptr<const CoarseLattice> lattice;
-    if (options.two_level.enabled) {
-        lattice = std::make_shared<const CoarseLattice>(build_coarse_lattice(m, options.two_level.stride));
-        s.coarse_nodes = lattice->size();
-    }
-    bool refine_left = options.refine.enabled && !lattice;
+    // The two-level transport refines by effect only (options.refine.effect): its coarse
+    // nodes, not the patches, carry the light that does not make detail (docs/decisions/0009).
+    LatticeCache two_level{options.two_level.enabled, options.two_level.stride, nullptr};
+    bool refine_left = options.refine.enabled && (!two_level.on || options.refine.effect > 0.0);
 
     // Overshooting needs the fraction of light that escapes: probed once, only when asked.
     std::optional<double> escape;
@@ -379,11 +471,11 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
                          std::any_of(light.band.emission.begin(), light.band.emission.end(),
                                      [](double e) { return e > 0.0; });
         if (any && !plan.colour.on) {
-            light = shoot_band(visible, m, receivers, points, backend, options, bo, lattice,
+            light = shoot_band(visible, m, receivers, points, backend, options, bo, two_level,
                                refine_left, escape_fraction, progress, s);
             refine_left = false;
         } else if (any) {
-            light = shoot_channels(c, plan, m, receivers, points, backend, options, bo, lattice,
+            light = shoot_channels(c, plan, m, receivers, points, backend, options, bo, two_level,
                                    refine_left, escape_fraction, progress, s);
             refine_left = false;
         }
@@ -393,7 +485,7 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
         const auto thermal = [&](const mesh::SceneMesh& mm) {
             return make_thermal_band(c, mm, reference);
         };
-        BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, lattice,
+        BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, two_level,
                                       refine_left, escape_fraction, progress, s);
         ThermalSolution& th = s.thermal;
         th.on = true;

@@ -2,7 +2,9 @@
 // adds to the texels is continuous (no patch-shaped blocks), and the answer is the texel
 // transport's.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <glm/common.hpp>
@@ -65,6 +67,39 @@ TEST(TwoLevel, TheOfficeFloorUnderTheDesksHasNoStepsWhereNoDirectLightFalls) {
     ASSERT_GT(pairs, 100);
     // The bar: no step above 5 % between neighbours where only reflected light falls.
     EXPECT_LE(worst, 0.05);
+}
+
+TEST(TwoLevel, RefinesOnlyPatchesThatMoveAGridPointOrSensor) {
+    // Refinement judged by effect (solver.refine_effect, solver::patch_effect): the office's
+    // workplane points and sensors all face up at z 0.76-0.8, so no surface wholly below
+    // them (the floor, both sides of the desks) can move them, whatever its light's spread:
+    // those faces are meshed as they were (a split re-meshes the whole face it lies on).
+    const testing::CaseRun uniform = solve_case("office/office.toml", "cpu", {{"solver.refine_effect", "0"}});
+    const testing::CaseRun refined = solve_case("office/office.toml", "cpu");
+    const auto low_patches = [](const mesh::SceneMesh& m) {
+        std::vector<int> low;
+        for (const char* name : {"room/floor", "desk1", "desk2"}) {
+            for (const int r : mesh::find_regions(m, name)) low.push_back(r);
+        }
+        EXPECT_EQ(low.size(), 5u);  // the floor, and the desks' two sides each
+        int n = 0;
+        for (const mesh::Patch& p : m.patches) n += std::count(low.begin(), low.end(), p.region) > 0 ? 1 : 0;
+        return n;
+    };
+    EXPECT_EQ(uniform.p.mesh.patches.size(), refined.s.patches_start);
+    EXPECT_GT(refined.p.mesh.patches.size(), refined.s.patches_start);
+    EXPECT_EQ(low_patches(refined.p.mesh), low_patches(uniform.p.mesh));
+    std::printf("office: %zu patches, %zu after refinement by effect\n", refined.s.patches_start,
+                refined.p.mesh.patches.size());
+    // Splitting redistributes light near the split patches, nothing more: the balance closes
+    // and the workplane's mean stays within a tenth of the 0.5 % bar.
+    EXPECT_LE(refined.s.energy.balance_error(), 1e-6);
+    const auto mean = [](const solver::Solution& s) {
+        double sum = 0.0;
+        for (const solver::GridResult& g : s.grids) sum += g.avg_lux;
+        return sum;
+    };
+    EXPECT_NEAR(mean(refined.s), mean(uniform.s), 5e-4 * mean(uniform.s));
 }
 
 TEST(TwoLevel, TheLatticeHatsSumToOneAtEveryTexelAndTheirWeightsToTheArea) {

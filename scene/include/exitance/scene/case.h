@@ -41,6 +41,9 @@ struct SolverSettings {
     double patch_size_m = 0.5;      ///< longest shooting patch edge
     bool adaptive = true;           ///< refine patches toward constant energy density
     double refine_cv = 0.15;        ///< split patches whose illuminance CV exceeds this (extension)
+    /// Two-level: split, after the direct light, patches whose exitance shot as uniform would
+    /// move a grid point or sensor by more than this fraction (extension); 0 does not refine.
+    double refine_effect = 1e-3;
     double converge = 1e-3;         ///< stop when unshot <= converge * emitted
     std::int64_t max_shots = 200000;
     int shooter_samples = 4;        ///< visibility rays from a receiver to a shooting patch (extension)

@@ -132,6 +132,10 @@ struct RefineOptions {
     double start_size_m = 0.5; ///< the starting patch edge: coarsening starts from here
     double max_size_m = 1.0;   ///< coarsening stops here
     int max_rounds = 8;        ///< split rounds per checkpoint
+    /// The two-level transport (> 0): split, once after the direct light, every patch whose
+    /// exitance, shot as if uniform, would move some grid point or sensor by more than this
+    /// fraction of its irradiance (patch_effect); no coarsening, cv unused.
+    double effect = 0.0;
 };
 
 /// Overshooting (over-relaxed shooting): each shot sends omega times the patch's unshot flux
@@ -180,6 +184,17 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh:
 
 /// Coefficient of variation (area-weighted) of the irradiance H over patch p's texels.
 double patch_cv(const mesh::SceneMesh& m, const std::vector<double>& texel_H, std::size_t p);
+
+/// How far shooting patch p's exitance as uniform moves the results: the largest, over the
+/// receivers, of |m1| |grad K| / E_ref, where m1 = sum_t (M_t - M) A_t (x_t - c) is the first
+/// moment of the exitance's deviation from its mean M about the centroid c (the error of a
+/// uniform patch to first order, since the deviation sums to zero), K the point-to-point
+/// form factor density cos cos' / (pi d^2) from c to the receiver, bounded in gradient by
+/// (2 cos cos' + cos' sin + cos sin') / (pi d^3), and E_ref the receiver's `reference`
+/// irradiance. Receivers behind the patch or facing away count nothing; visibility is not
+/// tested (the bound holds without it). `exitance` is per texel (lm/m^2).
+double patch_effect(const mesh::SceneMesh& m, const std::vector<double>& exitance, std::size_t p,
+                    const mesh::VirtualReceivers& receivers, const std::vector<double>& reference);
 
 /// Area-weighted mean illuminance over all regions named `name` (or under it: "room").
 double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name);
