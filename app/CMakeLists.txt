@@ -1,8 +1,9 @@
-add_library(exitance_app STATIC src/pipeline.cpp src/fit.cpp src/sweep.cpp src/batch.cpp)
+add_library(exitance_app STATIC src/pipeline.cpp src/backends.cpp src/settings.cpp src/fit.cpp src/sweep.cpp
+  src/batch.cpp)
 target_include_directories(exitance_app PUBLIC src)
 target_link_libraries(exitance_app PUBLIC exitance::report exitance::gpu exitance::solver exitance::mesh
   exitance::scene exitance::calibration PRIVATE fmt::fmt nlohmann_json::nlohmann_json exitance_warnings)
 
 add_executable(exitance src/main.cpp)
-target_link_libraries(exitance PRIVATE exitance_app CLI11::CLI11 embree TBB::tbb fmt::fmt
+target_link_libraries(exitance PRIVATE exitance_app CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json exitance_warnings)

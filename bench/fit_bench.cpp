@@ -11,6 +11,7 @@
 
 #include "exitance/calibration/fit.h"
 #include "pipeline.h"
+#include "settings.h"
 
 namespace {
 
@@ -28,9 +29,7 @@ void BM_FitOffice(benchmark::State& state) {
     double transport_s = 0.0, fit_s = 0.0;
     for (auto _ : state) {
         auto backend = solver::make_cpu_backend();
-        solver::BackendOptions bo;
-        bo.shadows = p.plan.shadows.on;
-        bo.shooter_samples = p.c.solver.shooter_samples;
+        const solver::BackendOptions bo = app::backend_options(p.c.solver, p.plan);
         const calibration::Transport t =
             calibration::compute_transport(p.c, p.mesh, readings, true, *backend, bo);
         const calibration::FitResult r = calibration::fit_reflectances(p.c, readings, t);

@@ -14,8 +14,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "exitance/gpu/gl_backend.h"
 #include "pipeline.h"
+#include "settings.h"
 
 namespace {
 
@@ -47,14 +47,8 @@ void BM_Shot(benchmark::State& state) {
     app::Prepared& p = prepared(state.range(1));
     std::unique_ptr<solver::ShootingBackend> backend;
     try {
-        if (gl) {
-            gpu::GlOptions go;
-            go.item_buffer_size = p.c.solver.item_buffer_px;
-            backend = gpu::make_gl_backend(go);
-        } else {
-            backend = solver::make_cpu_backend();
-        }
-    } catch (const gpu::GlError& e) {
+        backend = app::find_backend(gl ? "gl" : "cpu")->make_shooter(p.c.solver);
+    } catch (const solver::BackendError& e) {
         state.SkipWithError(e.what());
         return;
     }
@@ -65,10 +59,7 @@ void BM_Shot(benchmark::State& state) {
         band.rho.push_back(p.c.materials[static_cast<std::size_t>(r.material)].reflectance);
         band.emission.push_back(0.0);
     }
-    solver::BackendOptions bo;
-    bo.shadows = p.plan.shadows.on;
-    bo.shooter_samples = p.c.solver.shooter_samples;
-    bo.near_factor = p.c.solver.near_factor;
+    solver::BackendOptions bo = app::backend_options(p.c.solver, p.plan);
     bo.pair_culling = state.range(2) == 1;
     backend->upload(p.mesh, receivers, band, bo);
     for (const auto& l : p.c.luminaire_instances()) backend->shoot_point({l.position, l.flux_lm});

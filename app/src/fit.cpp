@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "settings.h"
+
 namespace exitance::app {
 
 FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measurements,
@@ -45,10 +47,7 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
         mesh::build_scene_mesh(c, calibration::transport_mesh_settings(c.solver));
     std::string note;
     auto backend = make_backend(c.solver, note);
-    solver::BackendOptions bo;
-    bo.shadows = p.plan.shadows.on;
-    bo.shooter_samples = c.solver.shooter_samples;
-    bo.near_factor = c.solver.near_factor;
+    const solver::BackendOptions bo = backend_options(c.solver, p.plan);
     const calibration::Transport t =
         calibration::compute_transport(c, coarse, measured, p.plan.direct.on, *backend, bo);
     backend.reset();

@@ -11,10 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <embree3/rtcore.h>
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/task_arena.h>
 
 #include "exitance/gpu/gl_backend.h"
 #include "exitance/report/html_report.h"
@@ -22,6 +19,7 @@
 #include "batch.h"
 #include "fit.h"
 #include "pipeline.h"
+#include "settings.h"
 #include "sweep.h"
 
 namespace {
@@ -186,10 +184,7 @@ int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
     const auto t0 = std::chrono::steady_clock::now();
     std::string note;
     auto backend = app::make_backend(p.c.solver, note);
-    solver::BackendOptions bo;
-    bo.shadows = p.plan.shadows.on;
-    bo.shooter_samples = p.c.solver.shooter_samples;
-    bo.near_factor = p.c.solver.near_factor;
+    const solver::BackendOptions bo = app::backend_options(p.c.solver, p.plan);
     const solver::ViewFactors vf = solver::view_factors(p.mesh, *backend, bo);
     const double time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -301,20 +296,18 @@ int cmd_sweep(const CommonArgs& a, const std::string& out_arg) {
 int cmd_info() {
     std::printf("exitance %s\n", app::kVersion);
     std::printf("backends\n");
-    std::printf("  cpu   available: double-precision reference, Embree %d.%d.%d, %d threads\n",
-                RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH,
-                tbb::this_task_arena::max_concurrency());
-    try {
-        const gpu::GlInfo gl = gpu::probe_gl();
-        std::printf("  gl    available: %s\n", gl.platform.c_str());
-        std::printf("        GL vendor   %s\n", gl.vendor.c_str());
-        std::printf("        GL renderer %s\n", gl.renderer.c_str());
-        std::printf("        GL version  %s\n", gl.version.c_str());
-        std::printf("  auto  -> gl\n");
-    } catch (const gpu::GlError& e) {
-        std::printf("  gl    unavailable: %s\n", e.what());
-        std::printf("  auto  -> cpu\n");
+    std::string automatic = "cpu";
+    for (const app::BackendKind& k : app::backend_kinds()) {
+        try {
+            const std::vector<std::string> lines = k.describe();
+            std::printf("  %-5s available: %s\n", k.name, lines.front().c_str());
+            for (std::size_t i = 1; i < lines.size(); ++i) std::printf("        %s\n", lines[i].c_str());
+            if (k.preferred) automatic = k.name;
+        } catch (const solver::BackendError& e) {
+            std::printf("  %-5s unavailable: %s\n", k.name, e.what());
+        }
     }
+    std::printf("  auto  -> %s\n", automatic.c_str());
     return kOk;
 }
 
@@ -333,8 +326,10 @@ int main(int argc, char** argv) {
         sub->add_option("--quality", a.quality, "draft | normal | high")
             ->check(CLI::IsMember({"draft", "normal", "high"}));
         if (with_backend) {
-            sub->add_option("--backend", a.backend, "auto | gl | cpu")
-                ->check(CLI::IsMember({"auto", "gl", "cpu"}));
+            std::vector<std::string> names{"auto"};
+            for (const app::BackendKind& k : app::backend_kinds()) names.emplace_back(k.name);
+            sub->add_option("--backend", a.backend, fmt::format("{}", fmt::join(names, " | ")))
+                ->check(CLI::IsMember(names));
         }
         sub->add_flag("--quiet", a.quiet, "no progress on stderr");
         sub->add_option("--threads", a.threads, "worker threads (default: all cores)")
@@ -403,11 +398,7 @@ int main(int argc, char** argv) {
         return kBadInput;
     }
 
-    std::unique_ptr<tbb::global_control> threads;
-    if (a.threads > 0) {
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(a.threads));
-    }
+    const solver::ThreadLimit threads(a.threads);
     try {
         if (*solve) return cmd_solve(a, out);
         if (*check) return cmd_check(a);

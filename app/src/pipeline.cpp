@@ -7,8 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "exitance/gpu/gl_backend.h"
-#include "exitance/gpu/view_gl.h"
+#include "settings.h"
 
 namespace exitance::app {
 namespace {
@@ -81,10 +80,7 @@ Prepared prepare(const std::string& path, const RunOptions& options) {
     p.c = scene::load_case(path, options.overrides);
     p.timing.load = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
-    mesh::MeshSettings ms;
-    ms.texel_size_m = p.c.solver.texel_size_m;
-    ms.patch_size_m = p.c.solver.patch_size_m;
-    p.mesh = mesh::build_scene_mesh(p.c, ms);
+    p.mesh = mesh::build_scene_mesh(p.c, mesh_settings(p.c.solver));
     p.grids = mesh::build_grids(p.c, p.mesh);
     p.timing.mesh = seconds_since(t0);
     p.plan = solver::plan_effects(p.c, p.mesh);
@@ -96,11 +92,12 @@ std::vector<solver::ViewImage> render_views(const Prepared& p, const solver::Sol
     if (p.c.views.empty()) return {};
     const std::vector<solver::ChartImage> charts = solver::chart_images(p.mesh, s);
     std::string why;
-    if (info.backend == "gl") {
+    const BackendKind* kind = find_backend(info.backend);
+    if (kind && kind->render_views) {
         try {
-            return gpu::render_views_gl(p.c.views, p.mesh, charts);
-        } catch (const gpu::GlError& e) {
-            why = std::string(" (gl could not draw them: ") + e.what() + ")";
+            return kind->render_views(p.c.views, p.mesh, charts);
+        } catch (const solver::BackendError& e) {
+            why = fmt::format(" ({} could not draw them: {})", kind->name, e.what());
         }
     }
     std::vector<solver::ViewImage> out;
@@ -109,46 +106,6 @@ std::vector<solver::ViewImage> render_views(const Prepared& p, const solver::Sol
         out.back().renderer += why;
     }
     return out;
-}
-
-std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSettings& settings,
-                                                      std::string& note, const Workload& work) {
-    const std::string& backend = settings.backend;
-    note.clear();
-    if (backend == "cpu") return solver::make_cpu_backend();
-    try {
-        gpu::GlOptions go;
-        go.item_buffer_size = settings.item_buffer_px;
-        auto gl = gpu::make_gl_backend(go);
-        if (backend == "auto") {
-            const std::string device = gl->device();
-            const bool software = device.find("llvmpipe") != std::string::npos ||
-                                  device.find("softpipe") != std::string::npos;
-            if (!software || work.texels == 0) {
-                note = "auto: gl";
-                return gl;
-            }
-            // Measured on 2 cores of this project's CI machine kind (docs/PERFORMANCE.md):
-            // a texel shot costs the cpu reference about kCpuTexelShotS per texel, and gl on
-            // llvmpipe kGlStartS to start plus kGlTexelShotS per texel. Coarse shots run on
-            // the CPU either way.
-            constexpr double kCpuTexelShotS = 2.1e-6, kGlStartS = 1.5, kGlTexelShotS = 1.5e-7;
-            const double shots = double(std::max<std::size_t>(work.texel_shots, 1));
-            const double cpu_s = kCpuTexelShotS * double(work.texels) * shots;
-            const double gl_s = kGlStartS + kGlTexelShotS * double(work.texels) * shots;
-            note = fmt::format("auto: {}, since {} texel shots over {} texels would take about "
-                               "{:.2g} s on cpu and {:.2g} s on gl ({})",
-                               cpu_s <= gl_s ? "cpu" : "gl", work.texel_shots, work.texels,
-                               cpu_s, gl_s, "a software rasteriser");
-            if (cpu_s <= gl_s) return solver::make_cpu_backend();
-            return gl;
-        }
-        return gl;
-    } catch (const gpu::GlError& e) {
-        if (backend == "gl") throw BackendError(std::string("backend gl: ") + e.what());
-        note = std::string("auto: cpu, since ") + e.what();
-    }
-    return solver::make_cpu_backend();
 }
 
 solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& info) {
@@ -164,23 +121,7 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     info.backend = backend->name();
     info.backend_note = note;
     info.quality = scene::to_string(p.c.solver.quality);
-    solver::SolveOptions so;
-    so.converge = p.c.solver.converge;
-    so.max_shots = p.c.solver.max_shots;
-    so.overshoot.mode = p.c.solver.overshoot;
-    so.backend.shooter_samples = p.c.solver.shooter_samples;
-    so.backend.near_factor = p.c.solver.near_factor;
-    so.two_level.enabled = p.c.solver.transport == scene::Transport::two_level;
-    so.two_level.fine_share = p.c.solver.fine_share;
-    so.two_level.stride = std::max(
-        1, static_cast<int>(std::lround(p.c.solver.coarse_spacing_m / p.c.solver.texel_size_m)));
-    so.two_level.cluster_size_m = 2.0 * p.c.solver.patch_size_m;
-    so.refine.enabled = p.c.solver.adaptive;
-    so.refine.cv = p.c.solver.refine_cv;
-    so.refine.effect = so.two_level.enabled ? p.c.solver.refine_effect : 0.0;
-    so.refine.start_size_m = p.c.solver.patch_size_m;
-    so.refine.min_size_m = std::min(p.c.solver.patch_size_m, 3.0 * p.c.solver.texel_size_m);
-    so.refine.max_size_m = 2.0 * p.c.solver.patch_size_m;
+    const solver::SolveOptions so = solve_options(p.c.solver, p.plan);
     std::unique_ptr<ProgressLine> bar;
     if (options.progress != RunOptions::Progress::none) {
         bar = std::make_unique<ProgressLine>(so.converge, options.progress == RunOptions::Progress::live);

@@ -12,6 +12,7 @@
 #include "exitance/solver/plan.h"
 #include "exitance/solver/solve.h"
 #include "exitance/solver/view.h"
+#include "backends.h"
 
 namespace exitance::app {
 
@@ -44,24 +45,6 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
 /// which, and why where it fell back.
 std::vector<solver::ViewImage> render_views(const Prepared& p, const solver::Solution& s,
                                             const report::RunInfo& info);
-
-/// What `auto` weighs: the texel shots a solve will make (luminaires and the patches above
-/// fine_share) over how many texels. Unknown (0): gl wherever it can be had.
-struct Workload {
-    std::size_t texels = 0;
-    std::size_t texel_shots = 0;
-};
-
-/// The backend settings.backend ("auto", "cpu", "gl") resolves to; throws BackendError when a
-/// forced backend is unavailable. `note` says how `auto` chose: gl on a GPU; on a software
-/// rasteriser (Mesa llvmpipe) whichever the measured costs of `work`'s texel shots favour
-/// (docs/PERFORMANCE.md, "auto").
-std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSettings& settings,
-                                                      std::string& note, const Workload& work = {});
-
-struct BackendError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 /// One [[expect]] check after a solve.
 struct CheckResult {

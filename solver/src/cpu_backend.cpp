@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -379,5 +380,23 @@ private:
 }  // namespace
 
 std::unique_ptr<ShootingBackend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+
+std::string cpu_backend_summary() {
+    return fmt::format("double-precision reference, Embree {}.{}.{}, {} threads", RTC_VERSION_MAJOR,
+                       RTC_VERSION_MINOR, RTC_VERSION_PATCH, tbb::this_task_arena::max_concurrency());
+}
+
+struct ThreadLimit::Impl {
+    tbb::global_control control;
+};
+
+ThreadLimit::ThreadLimit(int threads) {
+    if (threads > 0) {
+        impl_ = std::make_unique<Impl>(Impl{tbb::global_control(
+            tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads))});
+    }
+}
+
+ThreadLimit::~ThreadLimit() = default;
 
 }  // namespace exitance::solver

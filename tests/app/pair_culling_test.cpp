@@ -6,26 +6,23 @@
 
 #include <gtest/gtest.h>
 
-#include "exitance/gpu/gl_backend.h"
 #include "exitance/solver/exchange.h"
 #include "exitance/solver/plan.h"
 #include "exitance/solver/solve.h"
 #include "../support/scene_builders.h"
+#include "../support/per_backend.h"
 
 namespace exitance {
 namespace {
 
 using glm::dvec3;
 
-class PairCulling : public ::testing::TestWithParam<std::string> {
+class PairCulling : public testing::PerBackend {
 protected:
     std::unique_ptr<solver::ShootingBackend> backend() {
-        if (GetParam() == "cpu") return solver::make_cpu_backend();
-        try {
-            return gpu::make_gl_backend({});
-        } catch (const gpu::GlError& e) {
-            return nullptr;
-        }
+        scene::SolverSettings s;
+        s.item_buffer_px = 1024;
+        return app::find_backend(GetParam())->make_shooter(s);
     }
 };
 
@@ -48,7 +45,6 @@ TEST_P(PairCulling, SkippingPairsThatCannotExchangeChangesNothing) {
     long long shots[2] = {0, 0};
     for (int on = 0; on < 2; ++on) {
         auto b = backend();
-        if (!b) GTEST_SKIP() << "no GL context";
         so.backend.pair_culling = on == 1;
         const solver::Solution s = solver::solve(c, m, {}, plan, *b, so);
         H[on] = s.texel_H;
@@ -66,7 +62,7 @@ TEST_P(PairCulling, SkippingPairsThatCannotExchangeChangesNothing) {
                 worst / top);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, PairCulling, ::testing::Values("cpu", "gl"),
+INSTANTIATE_TEST_SUITE_P(Backends, PairCulling, ::testing::ValuesIn(testing::backend_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "exitance/solver/solve.h"
 #include "../support/gl_skip.h"
+#include "../support/per_backend.h"
 #include "../support/scene_builders.h"
 
 namespace exitance {
@@ -118,7 +119,7 @@ TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Refinement, ::testing::Values("cpu", "gl"),
+INSTANTIATE_TEST_SUITE_P(Backends, Refinement, ::testing::ValuesIn(testing::backend_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace

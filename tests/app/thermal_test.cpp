@@ -14,6 +14,7 @@
 #include "pipeline.h"
 #include "../support/case_run.h"
 #include "../support/gl_skip.h"
+#include "../support/per_backend.h"
 #include "../support/temp_dir.h"
 
 namespace exitance::app {
@@ -249,7 +250,7 @@ heat_flux_W_m2 = 200.0
     EXPECT_TRUE(r.s.converged);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Thermal, ::testing::Values("cpu", "gl"),
+INSTANTIATE_TEST_SUITE_P(Backends, Thermal, ::testing::ValuesIn(testing::backend_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 /// The view-factor export of a case at a quality, on a backend.
@@ -355,7 +356,7 @@ material = "m"
                 GetParam().c_str(), vf.F[6][1], vf.F[7][0], worst);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ViewFactorExport, ::testing::Values("cpu", "gl"),
+INSTANTIATE_TEST_SUITE_P(Backends, ViewFactorExport, ::testing::ValuesIn(testing::backend_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 // A closed scene with only heat fluxes is refused at the flux's line (tests/app/cli_test.cpp:

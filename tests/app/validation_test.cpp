@@ -12,6 +12,7 @@
 #include "pipeline.h"
 #include "../support/case_run.h"
 #include "../support/gl_skip.h"
+#include "../support/per_backend.h"
 #include "../support/scene_builders.h"
 
 namespace exitance::app {
@@ -172,7 +173,7 @@ TEST_P(Conformance, V5LambertianPhotometryBothFormats) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::Values("cpu", "gl"),
+INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(testing::backend_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {

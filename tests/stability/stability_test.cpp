@@ -12,6 +12,7 @@
 
 #include "../support/case_run.h"
 #include "../support/gl_skip.h"
+#include "../support/per_backend.h"
 
 namespace exitance {
 namespace {
@@ -185,7 +186,7 @@ TEST_P(Stability, AnEmissivityTwoPercentEnclosureBalancesItsHeat) {
     EXPECT_NEAR(floor + ceiling, 0.0, 1e-3 * largest);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Stability, ::testing::Values("cpu", "gl"),
+INSTANTIATE_TEST_SUITE_P(Backends, Stability, ::testing::ValuesIn(testing::backend_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace

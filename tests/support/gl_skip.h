@@ -17,16 +17,3 @@
             GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();          \
         }                                                                       \
     } while (0)
-
-namespace exitance::testing {
-
-/// A test run once per backend name ("cpu", "gl"); the gl run skips without a context.
-class PerBackend : public ::testing::TestWithParam<std::string> {
-protected:
-    void SetUp() override {
-        if (gl()) EXITANCE_SKIP_WITHOUT_GL();
-    }
-    [[nodiscard]] bool gl() const { return GetParam() == "gl"; }
-};
-
-}  // namespace exitance::testing

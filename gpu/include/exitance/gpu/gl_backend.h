@@ -16,9 +16,9 @@
 namespace exitance::gpu {
 
 /// No EGL display or OpenGL 4.5 core context could be made, or a shader failed to build.
-class GlError : public std::runtime_error {
+class GlError : public solver::BackendError {
 public:
-    using std::runtime_error::runtime_error;
+    using solver::BackendError::BackendError;
 };
 
 /// What `exitance info` prints about the GL context.

@@ -3,6 +3,7 @@
 /// solver/, the OpenGL one in gpu/. The progressive loop (solve.h) drives it.
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -111,7 +112,30 @@ public:
     [[nodiscard]] virtual StageTimes times() const = 0;
 };
 
+/// A backend that cannot be had here (no GL context, a shader that does not build), or a
+/// forced one that is unavailable; what() says why.
+struct BackendError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
 /// The double-precision CPU reference (Embree visibility, TBB over receivers).
 std::unique_ptr<ShootingBackend> make_cpu_backend();
+
+/// What `exitance info` says of the CPU reference: its library versions and thread count.
+std::string cpu_backend_summary();
+
+/// Caps the threads the CPU reference (and everything else on TBB) uses while it lives;
+/// 0 leaves the default (every core).
+class ThreadLimit {
+public:
+    explicit ThreadLimit(int threads);
+    ~ThreadLimit();
+    ThreadLimit(const ThreadLimit&) = delete;
+    ThreadLimit& operator=(const ThreadLimit&) = delete;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace exitance::solver
