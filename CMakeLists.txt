@@ -14,6 +14,7 @@ option(EXITANCE_BUILD_TESTS "Build the tests" ON)
 option(EXITANCE_BUILD_BENCH "Build the benchmarks" ON)
 option(EXITANCE_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(EXITANCE_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+option(EXITANCE_EXPENSIVE_CHECKS "Run the expensive internal checks (NaN scans, row sums)" OFF)
 
 if(EXITANCE_SANITIZE)
   # Every target, third-party headers included; UB stops the program instead of printing on.
@@ -47,6 +48,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenEXR CONFIG REQUIRED)     # textures/<surface>.exr (report/) and its tests
 
+add_subdirectory(base)
 add_subdirectory(scene)
 add_subdirectory(mesh)
 add_subdirectory(solver)

@@ -8,4 +8,4 @@ add_library(exitance_scene
 )
 add_library(exitance::scene ALIAS exitance_scene)
 target_include_directories(exitance_scene PUBLIC include)
-target_link_libraries(exitance_scene PUBLIC glm::glm PRIVATE tomlplusplus::tomlplusplus fmt::fmt exitance_warnings)
+target_link_libraries(exitance_scene PUBLIC glm::glm exitance::base PRIVATE tomlplusplus::tomlplusplus fmt::fmt exitance_warnings)

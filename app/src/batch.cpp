@@ -18,6 +18,7 @@
 #include "exitance/report/report.h"
 #include "exitance/scene/case.h"
 #include "exitance/scene/source_loc.h"
+#include "exitance/base/stopwatch.h"
 
 extern char** environ;
 
@@ -229,7 +230,7 @@ BatchRun run_batch(const BatchOptions& o,
         if (child == running.end()) continue;
         const std::size_t k = child->second.index;
         report::BatchRow& row = run.rows[k];
-        row.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - child->second.start).count();
+        row.time_s = seconds_since(child->second.start);
         running.erase(child);
         row.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         row.status = row.exit_code == 0 ? "ok" : row.exit_code == 3 ? "not_converged" : "failed";

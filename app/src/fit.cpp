@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "settings.h"
+#include "exitance/base/stopwatch.h"
 
 namespace exitance::app {
 
@@ -62,7 +63,7 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
     }
     p.plan = solver::plan_effects(c, p.mesh);
     out.solution = run(p, options, info);
-    out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.time_s = seconds_since(t0);
     return out;
 }
 

@@ -21,6 +21,7 @@
 #include "pipeline.h"
 #include "settings.h"
 #include "sweep.h"
+#include "exitance/base/stopwatch.h"
 
 namespace {
 
@@ -187,7 +188,7 @@ int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
     const solver::BackendOptions bo = app::backend_options(p.c.solver, p.plan);
     const solver::ViewFactors vf = solver::view_factors(p.mesh, *backend, bo);
     const double time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        seconds_since(t0);
     report::RunInfo info;
     info.version = app::kVersion;
     info.backend = backend->name();

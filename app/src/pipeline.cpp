@@ -8,13 +8,10 @@
 #include <fmt/format.h>
 
 #include "settings.h"
+#include "exitance/base/stopwatch.h"
 
 namespace exitance::app {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Progress with an ETA from the geometric decay of unshot flux: on a terminal one live line
 /// redrawn every 0.2 s; elsewhere (a log, a batch) a whole line about every 10 s, so a long

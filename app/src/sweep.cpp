@@ -1,4 +1,5 @@
 #include "sweep.h"
+#include "exitance/base/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -172,7 +173,7 @@ Sweep run_sweep(const std::string& path, const RunOptions& options,
         report::RunInfo info;
         const solver::Solution s = run(p, o, info);
         report::SweepRow row;
-        row.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        row.time_s = seconds_since(t0);
         row.setting = rung.name;
         row.reference = rung.reference;
         row.texel_size_m = p.c.solver.texel_size_m;

@@ -1,6 +1,7 @@
 /// The transport through the backend, and the Ceres fit on it.
 
 #include "exitance/calibration/fit.h"
+#include "exitance/base/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -15,10 +16,6 @@
 
 namespace exitance::calibration {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Patch means of a per-texel quantity.
 Eigen::VectorXd patch_means(const mesh::SceneMesh& m, const std::vector<double>& per_texel) {

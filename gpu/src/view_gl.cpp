@@ -8,6 +8,7 @@
 
 #include "egl_context.h"
 #include "gl_util.h"
+#include "exitance/base/stopwatch.h"
 
 namespace exitance::gpu {
 namespace {
@@ -185,7 +186,7 @@ std::vector<solver::ViewImage> render_views_gl(const std::vector<scene::View>& v
     glDeleteVertexArrays(1, &vao);
     glDeleteBuffers(1, &vbo);
     glDeleteTextures(1, &tex);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds = seconds_since(t0);
     for (solver::ViewImage& img : out) img.seconds = seconds / double(out.size());
     return out;
 }

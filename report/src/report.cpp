@@ -7,6 +7,7 @@
 #include "exitance/report/texture_exr.h"
 #include "exitance/report/view_files.h"
 #include "text.h"
+#include "exitance/base/stopwatch.h"
 
 #include <chrono>
 #include <cmath>
@@ -204,11 +205,13 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
     write_file_atomic(dir / "sensors.csv", text);
     write_textures(dir, c, m, s);
 
-    info.timing.report = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_views(dir, views);
+    // report.html shows the time up to the solve's end; summary.json, written last, has the
+    // report's own time too, every file above included.
+    write_report_html(dir, c, m, plan, s, info, nullptr, views);
+    info.timing.report = seconds_since(t0);
     info.timing.total += info.timing.report;
     write_file_atomic(dir / "summary.json", summary_json(c, m, plan, s, info).dump(2) + "\n");
-    write_views(dir, views);
-    write_report_html(dir, c, m, plan, s, info, nullptr, views);
 }
 
 std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,

@@ -24,15 +24,12 @@
 #include "exitance/solver/solve.h"
 #include "occluder_scene.h"
 #include "shot_rays.h"
+#include "exitance/base/stopwatch.h"
 
 namespace exitance::solver {
 namespace {
 
 using glm::dvec3;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// Visibility samples per axis over a texel for point-source shots.
 constexpr int kPointVisibility = 4;

@@ -4,6 +4,7 @@
 #include "exitance/solver/enclosure.h"
 #include "exitance/solver/thermal.h"
 #include "exitance/solver/two_level.h"
+#include "exitance/base/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -15,10 +16,6 @@
 
 namespace exitance::solver {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// The visible band: luminous reflectance (channel < 0) or one channel of the [r, g, b] one.
 Band make_band(const scene::Case& c, const mesh::SceneMesh& m, const EffectPlan& plan,

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "occluder_scene.h"
+#include "exitance/base/stopwatch.h"
 
 namespace exitance::solver {
 
@@ -157,7 +158,7 @@ ViewImage render_view_cpu(const scene::View& v, const mesh::SceneMesh& m,
     });
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
-    img.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    img.seconds = seconds_since(t0);
     return img;
 }
 

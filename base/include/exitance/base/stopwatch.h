@@ -1,0 +1,15 @@
+#pragma once
+/// Wall-clock seconds, the one way every stage times itself.
+
+#include <chrono>
+
+namespace exitance {
+
+using Clock = std::chrono::steady_clock;
+
+/// Seconds from t0 to now.
+inline double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace exitance
