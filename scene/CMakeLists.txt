@@ -2,6 +2,11 @@ add_library(exitance_scene
   src/source_loc.cpp
   src/case.cpp
   src/case_parser.cpp
+  src/case_overrides.cpp
+  src/case_settings.cpp
+  src/case_surfaces.cpp
+  src/case_luminaires.cpp
+  src/case_outputs.cpp
   src/photometry.cpp
   src/suggest.cpp
   src/toml_reader.cpp

@@ -1,0 +1,265 @@
+/// What a run measures, renders and checks: [[grid]], [[sensor]], [[view]] and [[expect]]
+/// entries, with the checks of the names they refer to.
+
+#include "case_parser.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <glm/geometric.hpp>
+
+#include "exitance/scene/case.h"
+#include "suggest.h"
+#include "toml_reader.h"
+
+namespace exitance::scene::detail {
+namespace {
+
+constexpr Range kFieldOfView{0.0, 180.0, true, true};  ///< (0, 180) degrees
+constexpr std::int64_t kMaxImageSide = 16384;
+
+}  // namespace
+
+void CaseParser::parse_grid(const toml::table& t) {
+    Grid g;
+    g.loc = r_.loc(t);
+    g.name = entity_name(t, "grid", case_.grids);
+    const Scope s = entity_scope("grid", g.name);
+    const toml::node* over_node = nullptr;
+    r_.for_each(t, s, {"name", "over", "height_m", "border_m", "spacing_m", "normal"},
+                [&](const toml::key& key, const toml::node& v) {
+                    const std::string_view k = key.str();
+                    if (k == "over") {
+                        g.over = r_.name(v, s, k);
+                        over_node = &v;
+                    } else if (k == "height_m") {
+                        g.height_m = r_.number(v, s, k, kNonNegative);
+                    } else if (k == "border_m") {
+                        g.border_m = r_.number(v, s, k, kNonNegative);
+                    } else if (k == "spacing_m") {
+                        g.spacing_m = r_.number(v, s, k, kPositive);
+                    } else if (k == "normal") {
+                        g.normal = unit(r_.direction(v, s, k));
+                    }
+                });
+    if (over_node == nullptr) {
+        r_.fail(t, fmt::format("grid '{}' needs over: the face it lies on, e.g. "
+                               "'room/floor'",
+                               g.name));
+    }
+    deferred_.push_back([this, over = g.over, at = r_.loc(*over_node),
+                         subject = fmt::format("grid '{}' is over", g.name)] {
+        check_surface_ref(over, at, subject, true);
+    });
+    case_.grids.push_back(std::move(g));
+}
+
+void CaseParser::parse_sensor(const toml::table& t) {
+    Sensor sn;
+    sn.loc = r_.loc(t);
+    sn.name = entity_name(t, "sensor", case_.sensors);
+    const Scope s = entity_scope("sensor", sn.name);
+    bool position_given = false;
+    r_.for_each(t, s, {"name", "position", "normal", "measured_lux"},
+                [&](const toml::key& key, const toml::node& v) {
+                    const std::string_view k = key.str();
+                    if (k == "position") {
+                        sn.position = r_.vec3(v, s, k);
+                        position_given = true;
+                    } else if (k == "normal") {
+                        sn.normal = unit(r_.direction(v, s, k));
+                    } else if (k == "measured_lux") {
+                        sn.measured_lux = r_.number(v, s, k, kNonNegative);
+                    }
+                });
+    if (!position_given) {
+        r_.fail(t, fmt::format("sensor '{}' needs a position", sn.name));
+    }
+    case_.sensors.push_back(std::move(sn));
+}
+
+void CaseParser::parse_view(const toml::table& t) {
+    View view;
+    view.loc = r_.loc(t);
+    view.name = entity_name(t, "view", case_.views);
+    const Scope s = entity_scope("view", view.name);
+    const toml::node* eye_node = nullptr;
+    const toml::node* target_node = nullptr;
+    const toml::node* up_node = nullptr;
+    r_.for_each(
+        t, s, {"name", "eye", "target", "up", "fov_deg", "size"},
+        [&](const toml::key& key, const toml::node& v) {
+            const std::string_view k = key.str();
+            if (k == "eye") {
+                view.eye = r_.vec3(v, s, k);
+                eye_node = &v;
+            } else if (k == "target") {
+                view.target = r_.vec3(v, s, k);
+                target_node = &v;
+            } else if (k == "up") {
+                view.up = r_.direction(v, s, k);
+                up_node = &v;
+            } else if (k == "fov_deg") {
+                view.fov_deg = r_.number(v, s, k, kFieldOfView);
+            } else if (k == "size") {
+                const toml::array& size = r_.array(v, s, k);
+                if (size.size() != 2) {
+                    r_.fail(v, fmt::format("{} must be [width, height], got {} elements",
+                                           s.field(k), size.size()));
+                }
+                view.width =
+                    static_cast<int>(r_.integer(*size.get(0), s, "size[0]", 1, kMaxImageSide));
+                view.height =
+                    static_cast<int>(r_.integer(*size.get(1), s, "size[1]", 1, kMaxImageSide));
+            }
+        });
+    if (eye_node == nullptr || target_node == nullptr) {
+        r_.fail(t, fmt::format("view '{}' needs {}", view.name,
+                               eye_node == nullptr ? "an eye" : "a target"));
+    }
+    const glm::dvec3 forward = view.target - view.eye;
+    if (!(glm::dot(forward, forward) > 0.0)) {
+        r_.fail(*target_node,
+                fmt::format("target of view '{}' must differ from its eye", view.name));
+    }
+    const double sine =
+        glm::length(glm::cross(forward, view.up)) / (glm::length(forward) * glm::length(view.up));
+    if (sine <= 1e-9) {
+        r_.fail(
+            up_node != nullptr ? *up_node : static_cast<const toml::node&>(t),
+            fmt::format("up of view '{}' must not be parallel to the view direction", view.name));
+    }
+    case_.views.push_back(std::move(view));
+}
+
+void CaseParser::parse_expect(const toml::table& t) {
+    const Scope s{"in [[expect]]", "", " of [[expect]]"};
+    Expect e;
+    e.loc = r_.loc(t);
+    const toml::key* target_key = nullptr;
+    const toml::node* target_node = nullptr;
+    const toml::key* quantity_key = nullptr;
+    r_.for_each(
+        t, s,
+        {"sensor", "grid", "surface", "energy_balance", "lux", "avg_lux", "min_lux", "max_lux",
+         "u0", "net_heat_W", "net_heat_W_m2", "temperature_K", "rel_tol", "abs_tol"},
+        [&](const toml::key& key, const toml::node& v) {
+            const std::string_view k = key.str();
+            if (k == "sensor" || k == "grid" || k == "surface" || k == "energy_balance") {
+                if (target_key != nullptr) {
+                    r_.fail(key, fmt::format("[[expect]] has both {} and {}: give exactly "
+                                             "one of sensor, grid, surface or "
+                                             "energy_balance",
+                                             target_key->str(), k));
+                }
+                target_key = &key;
+                target_node = &v;
+                if (k == "energy_balance") {
+                    e.target = Expect::Target::energy_balance;
+                    if (!r_.boolean(v, s, k)) {
+                        r_.fail(v,
+                                "energy_balance = false checks nothing: set it to true "
+                                "or remove the entry");
+                    }
+                } else {
+                    e.target = k == "sensor" ? Expect::Target::sensor
+                               : k == "grid" ? Expect::Target::grid
+                                             : Expect::Target::surface;
+                    e.name = r_.name(v, s, k);
+                }
+            } else if (k == "rel_tol") {
+                e.rel_tol = r_.number(v, s, k, kNonNegative);
+            } else if (k == "abs_tol") {
+                e.abs_tol = r_.number(v, s, k, kNonNegative);
+            } else {
+                if (quantity_key != nullptr) {
+                    r_.fail(key, fmt::format("[[expect]] has two quantities, {} and {}: give "
+                                             "one per entry",
+                                             quantity_key->str(), k));
+                }
+                quantity_key = &key;
+                e.quantity = std::string(k);
+                e.value = r_.number(v, s, k);
+            }
+        });
+    if (target_key == nullptr) {
+        r_.fail(t, "[[expect]] needs one of sensor, grid, surface or energy_balance");
+    }
+    if (e.target == Expect::Target::energy_balance) {
+        if (quantity_key != nullptr) {
+            r_.fail(*quantity_key,
+                    "[[expect]] with energy_balance takes no quantity: rel_tol "
+                    "is the allowed balance error");
+        }
+        e.quantity = "balance";
+        e.value = 0.0;
+        case_.expects.push_back(std::move(e));
+        return;
+    }
+    check_quantity(e, *target_key, quantity_key, t);
+    const std::string target(target_key->str());
+    deferred_.push_back(
+        [this, e, target, at = r_.loc(*target_node)] { resolve_expect_target(e, target, at); });
+    case_.expects.push_back(std::move(e));
+}
+
+void CaseParser::check_quantity(const Expect& e, const toml::key& target_key,
+                                const toml::key* quantity_key, const toml::table& t) const {
+    std::vector<std::string_view> allowed;
+    std::string listed;
+    switch (e.target) {
+        case Expect::Target::sensor:
+            allowed = {"lux"};
+            listed = "lux";
+            break;
+        case Expect::Target::grid:
+            allowed = {"avg_lux", "min_lux", "max_lux", "u0"};
+            listed = "one of avg_lux, min_lux, max_lux or u0";
+            break;
+        case Expect::Target::surface:
+            allowed = {"net_heat_W", "net_heat_W_m2", "avg_lux", "temperature_K"};
+            listed = "one of net_heat_W, net_heat_W_m2, avg_lux or temperature_K";
+            break;
+        case Expect::Target::energy_balance:
+            return;
+    }
+    const std::string subject = fmt::format("[[expect]] for {} '{}'", target_key.str(), e.name);
+    if (quantity_key == nullptr) {
+        r_.fail(t, fmt::format("{} needs a quantity: {}", subject, listed));
+    }
+    if (std::find(allowed.begin(), allowed.end(), quantity_key->str()) == allowed.end()) {
+        r_.fail(*quantity_key,
+                fmt::format("{} cannot check {}: give {}", subject, quantity_key->str(), listed));
+    }
+}
+
+void CaseParser::resolve_expect_target(const Expect& e, const std::string& target,
+                                       const SourceLoc& at) const {
+    const auto check = [&](const std::vector<std::string>& names) {
+        if (std::find(names.begin(), names.end(), e.name) == names.end()) {
+            r_.fail(at, fmt::format("[[expect]] refers to unknown {} '{}'{}", target, e.name,
+                                    did_you_mean(e.name, names)));
+        }
+    };
+    switch (e.target) {
+        case Expect::Target::sensor:
+            check(names_of(case_.sensors));
+            break;
+        case Expect::Target::grid:
+            check(names_of(case_.grids));
+            break;
+        case Expect::Target::surface:
+            check_surface_ref(e.name, at, "[[expect]] refers to", false);
+            break;
+        case Expect::Target::energy_balance:
+            break;
+    }
+}
+
+}  // namespace exitance::scene::detail

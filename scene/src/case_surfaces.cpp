@@ -1,0 +1,424 @@
+/// [[material]] and [[surface]] entries: reflectances, shapes (box, rectangle, polygon with
+/// holes, mesh file), transforms and boundary conditions, per box face where given.
+
+#include "case_parser.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <glm/geometric.hpp>
+
+#include "exitance/scene/case.h"
+#include "toml_reader.h"
+
+namespace exitance::scene::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Polygons must be planar to this fraction of their size (bounding-box diagonal).
+constexpr double kPlanarTolerance = 1e-6;
+
+PlaneFit fit_plane(const std::vector<glm::dvec3>& points) {
+    PlaneFit fit;
+    glm::dvec3 lo = points.front();
+    glm::dvec3 hi = points.front();
+    for (const glm::dvec3& p : points) {
+        fit.centroid += p;
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    fit.centroid /= static_cast<double>(points.size());
+    fit.size_m = glm::length(hi - lo);
+    glm::dvec3 twice_area{0.0};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const glm::dvec3 a = points[i] - fit.centroid;
+        const glm::dvec3 b = points[(i + 1) % points.size()] - fit.centroid;
+        twice_area += glm::cross(a, b);
+    }
+    const double length = glm::length(twice_area);
+    fit.area_m2 = 0.5 * length;
+    if (length > 0.0) {
+        fit.normal = twice_area / length;
+    }
+    return fit;
+}
+
+/// A face's conditions replace the surface's: a face temperature or flux replaces both of
+/// the surface's thermal conditions, a face exitance its exitance.
+BoundaryCondition merge_conditions(const BoundaryCondition& surface, const FaceBc& face) {
+    BoundaryCondition out = surface;
+    if (face.bc.temperature_K || face.bc.heat_flux_W_m2) {
+        out.temperature_K = face.bc.temperature_K;
+        out.heat_flux_W_m2 = face.bc.heat_flux_W_m2;
+        out.thermal_loc = face.bc.thermal_loc;
+    }
+    if (face.exitance_given) {
+        out.exitance_lm_m2 = face.bc.exitance_lm_m2;
+    }
+    out.loc = face.bc.loc;
+    return out;
+}
+
+}  // namespace
+
+void CaseParser::parse_material(const toml::table& t) {
+    Material m;
+    m.loc = r_.loc(t);
+    m.name = entity_name(t, "material", case_.materials);
+    const Scope s = entity_scope("material", m.name);
+    bool reflectance_given = false;
+    r_.for_each(t, s, {"name", "reflectance", "emissivity"},
+                [&](const toml::key& key, const toml::node& v) {
+                    const std::string_view k = key.str();
+                    if (k == "reflectance") {
+                        parse_reflectance(v, s, m);
+                        reflectance_given = true;
+                    } else if (k == "emissivity") {
+                        m.emissivity = r_.number(v, s, k, kUnitFraction);
+                        m.emissivity_loc = r_.loc(key);
+                    }
+                });
+    if (!reflectance_given) {
+        r_.fail(t, fmt::format("material '{}' needs a reflectance", m.name));
+    }
+    case_.materials.push_back(std::move(m));
+}
+
+void CaseParser::parse_reflectance(const toml::node& v, const Scope& s, Material& m) const {
+    if (const toml::array* rgb = v.as_array()) {
+        if (rgb->size() != 3) {
+            r_.fail(v, fmt::format("{} must be a number or [r, g, b], got {} elements",
+                                   s.field("reflectance"), rgb->size()));
+        }
+        for (int i = 0; i < 3; ++i) {
+            m.reflectance_rgb[i] = r_.number(*rgb->get(static_cast<std::size_t>(i)), s,
+                                             fmt::format("reflectance[{}]", i), kReflectance);
+        }
+        const glm::dvec3& c = m.reflectance_rgb;
+        m.reflectance = luminous(c);
+        // Typed values: channels count as equal when they agree to decimal rounding.
+        const double spread = std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b});
+        m.coloured = spread > 1e-12;
+        return;
+    }
+    if (!v.is_number()) {
+        r_.fail(v, fmt::format("{} must be a number or [r, g, b], got {}", s.field("reflectance"),
+                               detail::type_name(v)));
+    }
+    m.reflectance = r_.number(v, s, "reflectance", kReflectance);
+    m.reflectance_rgb = glm::dvec3(m.reflectance);
+    m.coloured = false;
+}
+
+void CaseParser::parse_surface(const toml::table& t) {
+    Surface sf;
+    sf.loc = r_.loc(t);
+    sf.bc.loc = sf.loc;
+    sf.name = entity_name(t, "surface", case_.surfaces);
+    if (sf.name.find('/') != std::string::npos) {
+        r_.fail(*t.get("name"), fmt::format("surface name '{}' must not contain '/' (it "
+                                            "separates a surface from its parts)",
+                                            sf.name));
+    }
+    const Scope s = entity_scope("surface", sf.name);
+    const std::string subject = fmt::format("surface '{}'", sf.name);
+    const int index = static_cast<int>(case_.surfaces.size());
+
+    const toml::key* shape_key = nullptr;
+    const toml::key* holes_key = nullptr;
+    const toml::key* materials_key = nullptr;
+    const toml::key* faces_key = nullptr;
+    bool material_given = false;
+    bool exitance_given = false;
+    PolygonInput outline;
+    std::vector<PolygonInput> holes;
+    std::array<std::optional<FaceBc>, 6> faces;
+
+    r_.for_each(
+        t, s,
+        {"name", "box", "rectangle", "polygon", "mesh", "holes", "material", "materials", "faces",
+         "two_sided", "transform", "temperature_K", "heat_flux_W_m2", "exitance_lm_m2"},
+        [&](const toml::key& key, const toml::node& v) {
+            const std::string_view k = key.str();
+            if (k == "name") {
+                return;  // read by entity_name
+            }
+            if (k == "box" || k == "rectangle" || k == "polygon" || k == "mesh") {
+                if (shape_key != nullptr) {
+                    r_.fail(key, fmt::format("surface '{}' has both {} and {}: give exactly "
+                                             "one of box, rectangle, polygon or mesh",
+                                             sf.name, shape_key->str(), k));
+                }
+                shape_key = &key;
+                sf.shape_loc = r_.loc(key);
+                if (k == "box") {
+                    parse_box(v, s, sf);
+                } else if (k == "rectangle") {
+                    parse_rectangle(v, s, sf);
+                } else if (k == "polygon") {
+                    sf.kind = ShapeKind::polygon;
+                    outline = parse_polygon(v, s, "polygon");
+                    sf.polygon = outline.points;
+                } else {
+                    parse_mesh(v, s, sf);
+                }
+            } else if (k == "holes") {
+                holes_key = &key;
+                const toml::array& list = r_.array(v, s, k);
+                for (std::size_t i = 0; i < list.size(); ++i) {
+                    holes.push_back(parse_polygon(*list.get(i), s, fmt::format("holes[{}]", i)));
+                    sf.holes.push_back(holes.back().points);
+                }
+            } else if (k == "material") {
+                material_given = true;
+                std::string name = r_.name(v, s, k);
+                sf.material_loc = r_.loc(v);
+                deferred_.push_back([this, index, name, subject, at = sf.material_loc] {
+                    case_.surfaces[static_cast<std::size_t>(index)].material =
+                        resolve_material(name, at, subject);
+                });
+            } else if (k == "materials") {
+                materials_key = &key;
+                parse_face_materials(v, s, sf.name, index);
+            } else if (k == "faces") {
+                faces_key = &key;
+                parse_face_conditions(v, s, sf.name, faces);
+            } else if (k == "two_sided") {
+                sf.two_sided = r_.boolean(v, s, k);
+            } else if (k == "transform") {
+                sf.transform = parse_transform(v, s);
+            } else {
+                parse_condition(key, v, s, subject, sf.bc, exitance_given);
+            }
+        });
+
+    if (shape_key == nullptr) {
+        r_.fail(t, fmt::format("surface '{}' has no shape: give one of box, rectangle, polygon "
+                               "or mesh",
+                               sf.name));
+    }
+    if (holes_key != nullptr && sf.kind != ShapeKind::polygon) {
+        r_.fail(*holes_key, fmt::format("holes of surface '{}' need a polygon; this surface "
+                                        "is a {}",
+                                        sf.name, shape_key->str()));
+    }
+    if (materials_key != nullptr && sf.kind != ShapeKind::box) {
+        r_.fail(*materials_key, fmt::format("materials (per face) of surface '{}' need a box; "
+                                            "give material instead",
+                                            sf.name));
+    }
+    if (faces_key != nullptr && sf.kind != ShapeKind::box) {
+        r_.fail(*faces_key, fmt::format("faces of surface '{}' need a box; give the boundary "
+                                        "conditions on the surface itself",
+                                        sf.name));
+    }
+    for (std::size_t h = 0; h < holes.size(); ++h) {
+        check_in_plane(holes[h], outline, s, fmt::format("holes[{}]", h));
+    }
+    if (!material_given) {
+        r_.fail(t, fmt::format("surface '{}' needs a material", sf.name));
+    }
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        if (faces[i]) {
+            sf.face_bc[i] = merge_conditions(sf.bc, *faces[i]);
+        }
+    }
+    case_.surfaces.push_back(std::move(sf));
+}
+
+void CaseParser::parse_box(const toml::node& v, const Scope& s, Surface& sf) const {
+    sf.kind = ShapeKind::box;
+    const Scope bs = s.nested("box");
+    const toml::table& t = r_.table(v, s, "box");
+    std::optional<glm::dvec3> lo, hi;
+    r_.for_each(t, bs, {"min", "max"}, [&](const toml::key& key, const toml::node& e) {
+        (key.str() == "min" ? lo : hi) = r_.vec3(e, bs, key.str());
+    });
+    if (!lo || !hi) {
+        r_.fail(v, fmt::format("{} needs {}", s.field("box"), lo ? "max" : "min"));
+    }
+    if (!(lo->x < hi->x && lo->y < hi->y && lo->z < hi->z)) {
+        r_.fail(v, fmt::format("{} must have min < max on every axis, got min {} and max {}",
+                               s.field("box"), format_vec3(*lo), format_vec3(*hi)));
+    }
+    sf.box_min = *lo;
+    sf.box_max = *hi;
+}
+
+void CaseParser::parse_rectangle(const toml::node& v, const Scope& s, Surface& sf) const {
+    sf.kind = ShapeKind::rectangle;
+    const Scope rs = s.nested("rectangle");
+    const toml::table& t = r_.table(v, s, "rectangle");
+    std::optional<glm::dvec3> origin, u, w;
+    r_.for_each(t, rs, {"origin", "u", "v"}, [&](const toml::key& key, const toml::node& e) {
+        const std::string_view k = key.str();
+        if (k == "origin") {
+            origin = r_.vec3(e, rs, k);
+        } else {
+            (k == "u" ? u : w) = r_.direction(e, rs, k);
+        }
+    });
+    for (const auto& [value, name] :
+         {std::pair{&origin, "origin"}, std::pair{&u, "u"}, std::pair{&w, "v"}}) {
+        if (!*value) {
+            r_.fail(v, fmt::format("{} needs {}", s.field("rectangle"), name));
+        }
+    }
+    // |u x v| against |u||v| is the sine of the angle between them.
+    if (glm::length(glm::cross(*u, *w)) <= 1e-9 * glm::length(*u) * glm::length(*w)) {
+        r_.fail(v, fmt::format("{} is degenerate: u and v are parallel", s.field("rectangle")));
+    }
+    sf.origin = *origin;
+    sf.u = *u;
+    sf.v = *w;
+}
+
+void CaseParser::parse_mesh(const toml::node& v, const Scope& s, Surface& sf) const {
+    sf.kind = ShapeKind::mesh;
+    const std::string file = r_.name(v, s, "mesh");
+    const fs::path given(file);
+    sf.mesh_path = given.is_absolute() ? given : case_.dir / given;
+    std::error_code ec;
+    if (!fs::exists(sf.mesh_path, ec)) {
+        r_.fail(v, fmt::format("mesh file '{}' of surface '{}' not found (looked for '{}')", file,
+                               sf.name, sf.mesh_path.string()));
+    }
+    if (!fs::is_regular_file(sf.mesh_path, ec)) {
+        r_.fail(v,
+                fmt::format("mesh file '{}' of surface '{}' is not a regular file", file, sf.name));
+    }
+    std::string ext = sf.mesh_path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl") {
+        r_.fail(v, fmt::format("mesh file '{}' of surface '{}' is not OBJ, PLY, OFF or STL", file,
+                               sf.name));
+    }
+}
+
+PolygonInput CaseParser::parse_polygon(const toml::node& v, const Scope& s,
+                                       const std::string& key) const {
+    const toml::array& list = r_.array(v, s, key);
+    if (list.size() < 3) {
+        r_.fail(v, fmt::format("{} needs at least 3 points, got {}", s.field(key), list.size()));
+    }
+    PolygonInput out;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        out.points.push_back(r_.vec3(*list.get(i), s, fmt::format("{}[{}]", key, i)));
+        out.nodes.push_back(list.get(i));
+    }
+    out.plane = fit_plane(out.points);
+    if (!(out.plane.area_m2 > 1e-12 * out.plane.size_m * out.plane.size_m)) {
+        r_.fail(v, fmt::format("{} is degenerate: its points enclose no area", s.field(key)));
+    }
+    check_in_plane(out, out, s, key);
+    return out;
+}
+
+void CaseParser::check_in_plane(const PolygonInput& poly, const PolygonInput& reference,
+                                const Scope& s, const std::string& key) const {
+    const PlaneFit& plane = reference.plane;
+    const double tolerance_m = kPlanarTolerance * plane.size_m;
+    for (std::size_t i = 0; i < poly.points.size(); ++i) {
+        const double off_m = std::abs(glm::dot(poly.points[i] - plane.centroid, plane.normal));
+        if (off_m > tolerance_m) {
+            const std::string what =
+                &poly == &reference ? "is not planar" : "is not in the plane of the polygon";
+            r_.fail(
+                *poly.nodes[i],
+                fmt::format("{} {}: point {} is {:.3g} m off it (allowed {:.3g} m)", s.field(key),
+                            what, format_vec3(poly.points[i]), off_m, tolerance_m));
+        }
+    }
+}
+
+Transform CaseParser::parse_transform(const toml::node& v, const Scope& s) const {
+    const Scope ts = s.nested("transform");
+    const toml::table& t = r_.table(v, s, "transform");
+    Transform out;
+    r_.for_each(t, ts, {"scale", "rotate_deg", "translate"},
+                [&](const toml::key& key, const toml::node& e) {
+                    const std::string_view k = key.str();
+                    if (k == "scale") {
+                        out.scale = r_.number(e, ts, k, kPositive);
+                    } else if (k == "rotate_deg") {
+                        out.rotate_deg = r_.vec3(e, ts, k);
+                    } else {
+                        out.translate = r_.vec3(e, ts, k);
+                    }
+                });
+    return out;
+}
+
+void CaseParser::parse_condition(const toml::key& key, const toml::node& v, const Scope& s,
+                                 const std::string& subject, BoundaryCondition& bc,
+                                 bool& exitance_given) const {
+    const std::string_view k = key.str();
+    if (k == "exitance_lm_m2") {
+        bc.exitance_lm_m2 = r_.number(v, s, k, kNonNegative);
+        exitance_given = true;
+        return;
+    }
+    const bool temperature = k == "temperature_K";
+    if (temperature ? bc.heat_flux_W_m2.has_value() : bc.temperature_K.has_value()) {
+        r_.fail(key,
+                fmt::format("{} gives both temperature_K and heat_flux_W_m2: give one", subject));
+    }
+    if (temperature) {
+        bc.temperature_K = r_.number(v, s, k, kNonNegative);  // 0 K: a black sink, as deep space
+    } else {
+        bc.heat_flux_W_m2 = r_.number(v, s, k);
+    }
+    bc.thermal_loc = r_.loc(key);
+}
+
+void CaseParser::parse_face_materials(const toml::node& v, const Scope& s,
+                                      const std::string& surface, int index) {
+    const Scope ms = s.nested("materials");
+    const toml::table& t = r_.table(v, s, "materials");
+    r_.for_each(t, ms, {"floor", "ceiling", "x-", "x+", "y-", "y+"},
+                [&](const toml::key& key, const toml::node& e) {
+                    const int face = box_face_index(key.str());
+                    std::string name = r_.name(e, ms, key.str());
+                    const std::string subject = fmt::format("face '{}/{}'", surface, key.str());
+                    deferred_.push_back([this, index, face, name, subject, at = r_.loc(e)] {
+                        case_.surfaces[static_cast<std::size_t>(index)].face_material[face] =
+                            resolve_material(name, at, subject);
+                    });
+                });
+}
+
+void CaseParser::parse_face_conditions(const toml::node& v, const Scope& s,
+                                       const std::string& surface,
+                                       std::array<std::optional<FaceBc>, 6>& faces) const {
+    const Scope fs_scope = s.nested("faces");
+    const toml::table& t = r_.table(v, s, "faces");
+    r_.for_each(t, fs_scope, {"floor", "ceiling", "x-", "x+", "y-", "y+"},
+                [&](const toml::key& key, const toml::node& e) {
+                    const Scope face_scope = fs_scope.nested(key.str());
+                    const std::string subject = fmt::format("face '{}/{}'", surface, key.str());
+                    const toml::table& ft = r_.table(e, fs_scope, key.str());
+                    FaceBc face;
+                    face.bc.loc = r_.loc(ft);
+                    r_.for_each(ft, face_scope,
+                                {"temperature_K", "heat_flux_W_m2", "exitance_lm_m2"},
+                                [&](const toml::key& k, const toml::node& value) {
+                                    parse_condition(k, value, face_scope, subject, face.bc,
+                                                    face.exitance_given);
+                                });
+                    faces[static_cast<std::size_t>(box_face_index(key.str()))] = face;
+                });
+}
+
+}  // namespace exitance::scene::detail
