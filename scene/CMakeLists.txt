@@ -8,6 +8,8 @@ add_library(exitance_scene
   src/case_luminaires.cpp
   src/case_outputs.cpp
   src/photometry.cpp
+  src/photometry_ies.cpp
+  src/photometry_eulumdat.cpp
   src/suggest.cpp
   src/toml_reader.cpp
 )
