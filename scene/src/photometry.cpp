@@ -17,6 +17,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "exitance/scene/compensated_sum.h"
 #include "exitance/scene/source_loc.h"
 #include "photometry_reader.h"
 
@@ -100,19 +101,6 @@ void expand(Photometry& p, const GivenPlanes& g) {
         std::copy(g.rows[row].begin(), g.rows[row].end(), p.cd.begin() + long(ic * ng));
     }
 }
-
-class Neumaier {
-public:
-    void add(double x) {
-        const double t = sum_ + x;
-        c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
-        sum_ = t;
-    }
-    [[nodiscard]] double value() const { return sum_ + c_; }
-
-private:
-    double sum_ = 0.0, c_ = 0.0;
-};
 
 }  // namespace
 
@@ -216,7 +204,7 @@ double integrate_flux_lm(const Photometry& p) {
     // exactly: the C weights are dC/2 each, the gamma weights
     //   w0 = cos g0 - (sin g1 - sin g0)/dg,   w1 = (sin g1 - sin g0)/dg - cos g1.
     const std::size_t ng = p.gamma_deg.size();
-    Neumaier sum;
+    CompensatedSum sum;
     for (std::size_t ig = 0; ig + 1 < ng; ++ig) {
         const double g0 = p.gamma_deg[ig] * kDeg, g1 = p.gamma_deg[ig + 1] * kDeg;
         const double dg = g1 - g0;

@@ -153,12 +153,6 @@ double patch_effect(const mesh::SceneMesh& m, const std::vector<double>& exitanc
     return worst;
 }
 
-void CompensatedSum::add(double x) {
-    const double t = sum_ + x;
-    c_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
-    sum_ = t;
-}
-
 double PointSource::intensity_cd(const glm::dvec3& dir) const {
     if (!photometry) return flux_lm / (4.0 * std::numbers::pi);
     return intensity_scale * scene::intensity_cd(*photometry, frame, dir);

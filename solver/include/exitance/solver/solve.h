@@ -9,6 +9,7 @@
 #include "exitance/mesh/grid.h"
 #include "exitance/mesh/scene_mesh.h"
 #include "exitance/scene/case.h"
+#include "exitance/scene/compensated_sum.h"
 #include "exitance/solver/backend.h"
 #include "exitance/solver/plan.h"
 
@@ -199,14 +200,8 @@ double patch_effect(const mesh::SceneMesh& m, const std::vector<double>& exitanc
 /// Area-weighted mean illuminance over all regions named `name` (or under it: "room").
 double surface_mean_lux(const mesh::SceneMesh& m, const Solution& s, const std::string& name);
 
-/// Neumaier-compensated sum.
-class CompensatedSum {
-public:
-    void add(double x);
-    [[nodiscard]] double value() const { return sum_ + c_; }
-
-private:
-    double sum_ = 0.0, c_ = 0.0;
-};
+/// Neumaier-compensated sum: the scene module's, so photometry and the solver total energy
+/// the same way.
+using CompensatedSum = scene::CompensatedSum;
 
 }  // namespace exitance::solver
