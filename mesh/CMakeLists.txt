@@ -1,5 +1,6 @@
 add_library(exitance_mesh
   src/scene_mesh.cpp
+  src/faces.cpp
   src/triangulate.cpp
   src/polygon_difference.cpp
   src/mesh_io.cpp
