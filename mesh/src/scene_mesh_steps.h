@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vector_relational.hpp>
 
@@ -56,5 +57,49 @@ Box3 face_box(const Face& f);
 /// The length under which two points of the mesh count as one: 1e-9 of the largest distance
 /// of a boundary point from the world origin (at least 1 m).
 double mesh_tolerance(const std::vector<Face>& faces);
+
+// --- texel_cover.cpp: the charts, their cells clipped to the faces, and who owns each ---
+
+/// Sizes each face's chart to its boundary's bounds in cells of about texel_size_m. Refuses
+/// (scene::InputError at [solver]) before anything large is allocated when the texels would
+/// exceed settings.max_texels, or what this machine's memory allows.
+void size_charts(const scene::Case& c, const MeshSettings& settings, std::vector<Face>& faces);
+
+/// The face's triangles clipped against its chart cells: per cell the covered area, its
+/// first moment, and the triangle covering the most of it (-1: none).
+struct Cover {
+    std::vector<double> area;
+    std::vector<glm::dvec2> moment;
+    std::vector<int> owner;
+};
+
+Cover cover_cells(const Face& f);
+
+/// A texel before it is placed in patch order.
+struct TexelRecord {
+    int cell = 0;          ///< in the face's (front) chart: j * nu + i
+    double area = 0.0, fraction = 0.0;
+    glm::dvec3 position{0.0};
+    int old = -1;          ///< its index in the previous texel order (repatch)
+};
+
+/// The texels of a face: one per chart cell its triangles cover, in cell order, each the cell
+/// clipped to the face (its area, fraction of the cell, centroid). `area_m2` is the face's
+/// area, the sum over every cell.
+std::vector<TexelRecord> texel_records(const Face& f, const Cover& cover, double& area_m2);
+
+/// Which of the face's triangles owns each of `records` (owned[t]: triangle t's texels, in
+/// record order): the triangle that covers most of its cell, or where none does numerically,
+/// the one with the nearest centroid; then every triangle that would own none takes the texel
+/// it covers most from a neighbour owning several. The pointers are into `records`.
+std::vector<std::vector<const TexelRecord*>> own_texels(const Face& f, const Cover& cover,
+                                                        const std::vector<TexelRecord>& records);
+
+/// Area and first moment (centroid times area) of a convex polygon (counter-clockwise).
+void polygon_moments(const std::vector<glm::dvec2>& poly, double& area, glm::dvec2& moment);
+
+/// Keeps the part of convex `poly` left of the directed line a -> b; `scratch` is workspace.
+void clip_half_plane(std::vector<glm::dvec2>& poly, const glm::dvec2& a, const glm::dvec2& b,
+                     std::vector<glm::dvec2>& scratch);
 
 }  // namespace exitance::mesh
