@@ -2,6 +2,7 @@ add_library(exitance_mesh
   src/scene_mesh.cpp
   src/faces.cpp
   src/texel_cover.cpp
+  src/conform.cpp
   src/triangulate.cpp
   src/polygon_difference.cpp
   src/mesh_io.cpp

@@ -58,6 +58,14 @@ Box3 face_box(const Face& f);
 /// of a boundary point from the world origin (at least 1 m).
 double mesh_tolerance(const std::vector<Face>& faces);
 
+// --- conform.cpp: shared edges without T-junctions ---
+
+/// Triangulates the faces marked in `dirty` to their size fields, then makes shared
+/// boundaries conform: a vertex of one face's triangulation on another's boundary becomes a
+/// vertex there too, re-meshing that face, until no face gains a point. Returns the
+/// T-junctions left (0 unless the rounds ran out).
+std::size_t conform(std::vector<Face>& faces, std::vector<char> dirty, double tol);
+
 // --- texel_cover.cpp: the charts, their cells clipped to the faces, and who owns each ---
 
 /// Sizes each face's chart to its boundary's bounds in cells of about texel_size_m. Refuses
