@@ -3,6 +3,7 @@ add_library(exitance_mesh
   src/faces.cpp
   src/texel_cover.cpp
   src/conform.cpp
+  src/coplanar_overlaps.cpp
   src/triangulate.cpp
   src/polygon_difference.cpp
   src/mesh_io.cpp

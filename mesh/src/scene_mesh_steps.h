@@ -58,6 +58,20 @@ Box3 face_box(const Face& f);
 /// of a boundary point from the world origin (at least 1 m).
 double mesh_tolerance(const std::vector<Face>& faces);
 
+// --- coplanar_overlaps.cpp: faces in one plane ---
+
+/// Where a later surface lies in the plane of an earlier one on the same side (a rug on a
+/// floor, a picture on a wall), the later covers the earlier: the covered part is cut out of
+/// the earlier face, so the light landing there is received, reflected and absorbed once (two
+/// faces in one plane would otherwise both take it, or neither). A two-sided face under a
+/// one-sided one cannot lose one side only; warn_coplanar_overlaps reports it.
+void cut_covered_faces(const scene::Case& c, const std::vector<FaceInput>& inputs,
+                       std::vector<Face>& faces, std::vector<std::string>& warnings, double tol);
+
+/// Warns about regions that still overlap in one plane on the same side after
+/// cut_covered_faces: which of the two a ray or the item buffer sees there is arbitrary.
+void warn_coplanar_overlaps(SceneMesh& m, double tol);
+
 // --- conform.cpp: shared edges without T-junctions ---
 
 /// Triangulates the faces marked in `dirty` to their size fields, then makes shared

@@ -1,0 +1,125 @@
+/// Faces that share a plane on the same side: the later surface cuts what it covers out of
+/// the earlier (cut_covered_faces), and whatever still overlaps is warned about.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+
+#include "scene_mesh_steps.h"
+#include "triangulate.h"
+
+namespace exitance::mesh {
+namespace {
+
+using glm::dvec2;
+
+/// Whether two coplanar faces compete for the same side of their plane: they face the same
+/// way, or one of them is seen from both sides.
+bool same_side(const Face& a, const Face& b) {
+    return glm::dot(a.normal, b.normal) > 0.0 || a.two_sided || b.two_sided;
+}
+
+bool coplanar(const Face& a, const Face& b, double tol) {
+    return std::abs(std::abs(glm::dot(a.normal, b.normal)) - 1.0) <= 1e-9 &&
+           std::abs(glm::dot(b.origin - a.origin, a.normal)) <= tol;
+}
+
+std::string overlap_names(const std::string& over, const std::string& under) {
+    return over == under ? fmt::format("two faces of surface '{}'", over)
+                         : fmt::format("surfaces '{}' and '{}'", under, over);
+}
+
+}  // namespace
+
+void cut_covered_faces(const scene::Case& c, const std::vector<FaceInput>& inputs,
+                       std::vector<Face>& faces, std::vector<std::string>& warnings, double tol) {
+    const std::size_t n = faces.size();
+    std::vector<Box3> boxes(n);
+    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(faces[k]);
+    const SizeField whole = [](const dvec2&) { return 1e30; };
+    std::vector<std::vector<Triangle2>> coarse(n);
+    auto triangles = [&](std::size_t k) -> const std::vector<Triangle2>& {
+        if (coarse[k].empty()) coarse[k] = triangulate_region(faces[k].boundary, {}, whole, tol);
+        return coarse[k];
+    };
+    for (std::size_t b = 1; b < n; ++b) {
+        for (std::size_t a = 0; a < b; ++a) {
+            Face& under = faces[a];
+            const Face& over = faces[b];
+            if (!boxes[a].touches(boxes[b], tol) || !coplanar(under, over, tol)) continue;
+            if (!same_side(under, over) || (under.two_sided && !over.two_sided)) continue;
+            std::vector<Triangle2> cover;
+            for (const Triangle2& t : triangles(b)) {
+                cover.push_back({under.to2(over.to3(t[0])), under.to2(over.to3(t[1])),
+                                 under.to2(over.to3(t[2]))});
+            }
+            const Difference d = subtract_triangles(triangles(a), cover);
+            const double whole_m2 = d.left_m2 + d.removed_m2;
+            if (d.removed_m2 <= 1e-6 * whole_m2) continue;  // they only touch
+            const FaceInput& in = inputs[a];
+            if (d.boundary.empty() || d.left_m2 <= 1e-6 * whole_m2) {
+                throw scene::InputError(
+                    c.surfaces[static_cast<std::size_t>(in.surface)].loc,
+                    fmt::format("surface '{}' lies entirely under '{}' in one plane, so none of "
+                                "it can be seen; remove one of them or move it off the other",
+                                in.name, inputs[b].name));
+            }
+            under.boundary = d.boundary;
+            coarse[a].clear();
+            boxes[a] = face_box(under);
+            warnings.push_back(fmt::format(
+                "{} overlap in one plane over {:.4g} m^2: the later, '{}', covers the earlier "
+                "there, and that part of '{}' is left out",
+                overlap_names(inputs[b].name, in.name), d.removed_m2, inputs[b].name, in.name));
+        }
+    }
+}
+
+void warn_coplanar_overlaps(SceneMesh& m, double tol) {
+    const std::size_t n = m.faces.size();
+    std::vector<Box3> boxes(n);
+    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(m.faces[k]);
+    std::vector<dvec2> poly, scratch;
+    for (std::size_t a = 0; a < n; ++a) {
+        const Face& fa = m.faces[a];
+        for (std::size_t b = a + 1; b < n; ++b) {
+            const Face& fb = m.faces[b];
+            if (!boxes[a].touches(boxes[b], tol) || !coplanar(fa, fb, tol)) continue;
+            if (!same_side(fa, fb)) continue;  // back to back: each is seen from its own side
+            // Overlap area: every triangle of b clipped by every triangle of a, in a's frame.
+            double overlap = 0.0;
+            for (const auto& tb : fb.triangles) {
+                std::array<dvec2, 3> q = {fa.to2(fb.to3(tb[0])), fa.to2(fb.to3(tb[1])),
+                                          fa.to2(fb.to3(tb[2]))};
+                const double orient = (q[1].x - q[0].x) * (q[2].y - q[0].y) -
+                                      (q[1].y - q[0].y) * (q[2].x - q[0].x);
+                if (orient < 0.0) std::swap(q[1], q[2]);
+                for (const auto& ta : fa.triangles) {
+                    poly.assign(q.begin(), q.end());
+                    for (int e = 0; e < 3 && poly.size() >= 3; ++e) {
+                        clip_half_plane(poly, ta[e], ta[(e + 1) % 3], scratch);
+                    }
+                    if (poly.size() < 3) continue;
+                    double area;
+                    dvec2 mom;
+                    polygon_moments(poly, area, mom);
+                    overlap += std::max(0.0, area);
+                }
+            }
+            const Region& ra = m.regions[static_cast<std::size_t>(fa.region)];
+            const Region& rb = m.regions[static_cast<std::size_t>(fb.region)];
+            if (overlap > 1e-6 * std::min(ra.area_m2, rb.area_m2)) {
+                // What cut_covered_faces could not cut: a two-sided face under a one-sided one.
+                m.warnings.push_back(fmt::format(
+                    "{} overlap in one plane over {:.4g} m^2: which one is seen there is "
+                    "arbitrary; make '{}' one-sided, or move '{}' off it",
+                    overlap_names(rb.name, ra.name), overlap, ra.name, rb.name));
+            }
+        }
+    }
+}
+
+}  // namespace exitance::mesh
