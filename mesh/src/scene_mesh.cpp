@@ -1,6 +1,8 @@
-/// Surfaces -> planar regions -> CGAL patches -> texel charts (DESIGN.md §2).
-/// Texels are chart cells clipped exactly to the region's triangulation, so texel areas sum to
-/// the region's area; each texel is owned by the patch that covers most of it.
+/// Surfaces -> planar regions -> CGAL patches -> texel charts (DESIGN.md §2): build_scene_mesh
+/// and repatch put together the steps in faces.cpp, coplanar_overlaps.cpp, conform.cpp and
+/// texel_cover.cpp, and lay out regions, patches and texels in patch order. Texels are chart
+/// cells clipped exactly to the region's triangulation, so texel areas sum to the region's
+/// area; each texel is owned by the patch that covers most of it.
 
 #include "exitance/mesh/scene_mesh.h"
 
@@ -14,12 +16,10 @@
 #include <glm/geometric.hpp>
 
 #include "scene_mesh_steps.h"
-#include "triangulate.h"
 
 namespace exitance::mesh {
 namespace {
 
-using glm::dvec2;
 using glm::dvec3;
 
 /// Patch triangles smaller than a texel may own none: they occlude but do not shoot, and
@@ -43,6 +43,44 @@ void warn_silent_triangles(SceneMesh& m, const MeshSettings& settings) {
         "patch_size_m = {:g} is {:.3g} texels: keep it at 3 or more",
         count, count == 1 ? "" : "s", worst_name, 100.0 * worst, settings.patch_size_m,
         settings.patch_size_m / settings.texel_size_m));
+}
+
+/// Appends one triangle of a face's front side (its world corners `p`) to the occluders.
+void add_occluder(Occluders& o, const dvec3 (&p)[3], int region) {
+    for (int q = 0; q < 3; ++q) {
+        o.indices.push_back(static_cast<std::uint32_t>(o.vertices.size()));
+        o.vertices.emplace_back(p[q]);
+    }
+    o.region.push_back(region);
+}
+
+/// Appends the patch of one triangle (world corners `p`, wound for this side) and, after the
+/// texels already laid out, the texels it owns; each texel's record's `old` goes to `old`.
+void add_patch(SceneMesh& m, const Face& f, int side, int region, const dvec3 (&p)[3],
+               const std::vector<const TexelRecord*>& owned, std::vector<std::int32_t>& old) {
+    Patch pa;
+    pa.region = region;
+    for (int q = 0; q < 3; ++q) pa.p[q] = p[q];
+    pa.centroid = (p[0] + p[1] + p[2]) / 3.0;
+    pa.normal = m.regions[static_cast<std::size_t>(region)].normal;
+    pa.shape_area_m2 = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+    pa.first_texel = static_cast<int>(m.texels.size());
+    const int patch = static_cast<int>(m.patches.size());
+    for (const TexelRecord* rec : owned) {
+        const int i = rec->cell % f.nu, j = rec->cell / f.nu;
+        m.texels.position.push_back(rec->position);
+        m.texels.area_m2.push_back(rec->area);
+        m.texels.cell_fraction.push_back(rec->fraction);
+        m.texels.patch.push_back(patch);
+        m.texels.region.push_back(region);
+        // Chart (i, j) in this side's frame: the back side has u and v swapped.
+        m.texels.i.push_back(side == 0 ? i : j);
+        m.texels.j.push_back(side == 0 ? j : i);
+        old.push_back(rec->old);
+        pa.area_m2 += rec->area;
+    }
+    pa.texel_count = static_cast<int>(owned.size());
+    m.patches.push_back(pa);
 }
 
 /// Rebuilds patches, the patch-major texel order and the occluders from every face's
@@ -70,38 +108,8 @@ std::vector<std::int32_t> assemble(SceneMesh& m,
                 dvec3 p[3];
                 for (int q = 0; q < 3; ++q) p[q] = f.to3(f.triangles[t][q]);
                 if (side == 1) std::swap(p[1], p[2]);
-                if (side == 0) {
-                    for (int q = 0; q < 3; ++q) {
-                        m.occluders.indices.push_back(
-                            static_cast<std::uint32_t>(m.occluders.vertices.size()));
-                        m.occluders.vertices.emplace_back(p[q]);
-                    }
-                    m.occluders.region.push_back(region);
-                }
-                if (owned[t].empty()) continue;
-                Patch pa;
-                pa.region = region;
-                for (int q = 0; q < 3; ++q) pa.p[q] = p[q];
-                pa.centroid = (p[0] + p[1] + p[2]) / 3.0;
-                pa.normal = r.normal;
-                pa.shape_area_m2 = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
-                pa.first_texel = static_cast<int>(m.texels.size());
-                const int patch = static_cast<int>(m.patches.size());
-                for (const TexelRecord* rec : owned[t]) {
-                    const int i = rec->cell % f.nu, j = rec->cell / f.nu;
-                    m.texels.position.push_back(rec->position);
-                    m.texels.area_m2.push_back(rec->area);
-                    m.texels.cell_fraction.push_back(rec->fraction);
-                    m.texels.patch.push_back(patch);
-                    m.texels.region.push_back(region);
-                    // Chart (i, j) in this side's frame: the back side has u and v swapped.
-                    m.texels.i.push_back(side == 0 ? i : j);
-                    m.texels.j.push_back(side == 0 ? j : i);
-                    old.push_back(rec->old);
-                    pa.area_m2 += rec->area;
-                }
-                pa.texel_count = static_cast<int>(owned[t].size());
-                m.patches.push_back(pa);
+                if (side == 0) add_occluder(m.occluders, p, region);
+                if (!owned[t].empty()) add_patch(m, f, side, region, p, owned[t], old);
             }
             r.patch_count = static_cast<int>(m.patches.size()) - r.first_patch;
         }
@@ -146,6 +154,54 @@ std::pair<std::size_t, std::size_t> face_cell(const SceneMesh& m, std::size_t t)
     return {static_cast<std::size_t>(r.face), std::size_t(j) * std::size_t(f.nu) + std::size_t(i)};
 }
 
+/// Adds face k's regions, front then back (for a two-sided input), with a chart each, and
+/// records its area and name; the back mirrors the front's frame.
+void add_regions(SceneMesh& m, const FaceInput& in, std::size_t k, double area_m2) {
+    Face& face = m.faces[k];
+    face.region = static_cast<int>(m.regions.size());
+    for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) {
+        Region r;
+        r.name = in.name;
+        r.surface = in.surface;
+        r.box_face = in.box_face;
+        r.back = side == 1;
+        r.material = in.material;
+        r.bc = in.bc;
+        r.area_m2 = area_m2;
+        r.face = static_cast<int>(k);
+        // The back side mirrors the frame: swapping u and v flips u x v.
+        r.origin = face.to3(face.lo);
+        r.u = side == 0 ? face.u : face.v;
+        r.v = side == 0 ? face.v : face.u;
+        r.normal = side == 0 ? face.normal : -face.normal;
+        Chart ch;
+        ch.region = static_cast<int>(m.regions.size());
+        ch.origin = r.origin;
+        ch.du = r.u * (side == 0 ? face.cell.x : face.cell.y);
+        ch.dv = r.v * (side == 0 ? face.cell.y : face.cell.x);
+        ch.nu = side == 0 ? face.nu : face.nv;
+        ch.nv = side == 0 ? face.nv : face.nu;
+        r.chart = static_cast<int>(m.charts.size());
+        m.charts.push_back(ch);
+        m.total_area_m2 += r.area_m2;
+        if (std::find(m.surface_names.begin(), m.surface_names.end(), r.name) ==
+            m.surface_names.end()) {
+            m.surface_names.push_back(r.name);
+        }
+        m.regions.push_back(std::move(r));
+    }
+}
+
+/// The scene's bounds: those of the occluder vertices (every surface once).
+void set_bounds(SceneMesh& m) {
+    m.bounds_min = dvec3(std::numeric_limits<double>::max());
+    m.bounds_max = dvec3(-std::numeric_limits<double>::max());
+    for (const auto& p : m.occluders.vertices) {
+        m.bounds_min = glm::min(m.bounds_min, dvec3(p));
+        m.bounds_max = glm::max(m.bounds_max, dvec3(p));
+    }
+}
+
 }  // namespace
 
 SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
@@ -173,7 +229,7 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
     std::vector<Cover> covers;
     for (std::size_t k = 0; k < inputs.size(); ++k) {
         const FaceInput& in = inputs[k];
-        Face& face = m.faces[k];
+        const Face& face = m.faces[k];
         if (face.triangles.empty()) {
             throw scene::InputError(c.surfaces[static_cast<std::size_t>(in.surface)].loc,
                                     fmt::format("surface '{}' encloses no area", in.name));
@@ -181,50 +237,14 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
         const Cover& cover = covers.emplace_back(cover_cells(face));
         double area = 0.0;
         const std::vector<TexelRecord> cover_records = texel_records(face, cover, area);
-        face.region = static_cast<int>(m.regions.size());
-        for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) {
-            Region r;
-            r.name = in.name;
-            r.surface = in.surface;
-            r.box_face = in.box_face;
-            r.back = side == 1;
-            r.material = in.material;
-            r.bc = in.bc;
-            r.area_m2 = area;
-            r.face = static_cast<int>(k);
-            // The back side mirrors the frame: swapping u and v flips u x v.
-            r.origin = face.to3(face.lo);
-            r.u = side == 0 ? face.u : face.v;
-            r.v = side == 0 ? face.v : face.u;
-            r.normal = side == 0 ? face.normal : -face.normal;
-            Chart ch;
-            ch.region = static_cast<int>(m.regions.size());
-            ch.origin = r.origin;
-            ch.du = r.u * (side == 0 ? face.cell.x : face.cell.y);
-            ch.dv = r.v * (side == 0 ? face.cell.y : face.cell.x);
-            ch.nu = side == 0 ? face.nu : face.nv;
-            ch.nv = side == 0 ? face.nv : face.nu;
-            r.chart = static_cast<int>(m.charts.size());
-            m.charts.push_back(ch);
-            m.total_area_m2 += r.area_m2;
-            if (std::find(m.surface_names.begin(), m.surface_names.end(), r.name) ==
-                m.surface_names.end()) {
-                m.surface_names.push_back(r.name);
-            }
-            m.regions.push_back(std::move(r));
-            records.push_back(cover_records);
-        }
+        add_regions(m, in, k, area);
+        for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) records.push_back(cover_records);
     }
     assemble(m, records, covers);
     check_mesh_part_references(c, m);
     warn_silent_triangles(m, settings);
     warn_coplanar_overlaps(m, tol);
-    m.bounds_min = dvec3(std::numeric_limits<double>::max());
-    m.bounds_max = dvec3(-std::numeric_limits<double>::max());
-    for (const auto& p : m.occluders.vertices) {
-        m.bounds_min = glm::min(m.bounds_min, dvec3(p));
-        m.bounds_max = glm::max(m.bounds_max, dvec3(p));
-    }
+    set_bounds(m);
     return m;
 }
 
