@@ -55,7 +55,7 @@ struct Box3 {
 Box3 face_box(const Face& f);
 
 /// The length under which two points of the mesh count as one: 1e-9 of the largest distance
-/// of a boundary point from the world origin (at least 1 m).
+/// of a boundary point from the world origin, or 1e-9 m where that distance is under 1 m.
 double mesh_tolerance(const std::vector<Face>& faces);
 
 // --- coplanar_overlaps.cpp: faces in one plane ---
