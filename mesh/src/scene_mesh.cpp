@@ -1,578 +1,26 @@
-/// Surfaces -> planar regions -> CGAL patches -> texel charts (DESIGN.md §2).
-/// Texels are chart cells clipped exactly to the region's triangulation, so texel areas sum to
-/// the region's area; each texel is owned by the patch that covers most of it.
+/// Surfaces -> planar regions -> CGAL patches -> texel charts (DESIGN.md §2): build_scene_mesh
+/// and repatch put together the steps in faces.cpp, coplanar_overlaps.cpp, conform.cpp and
+/// texel_cover.cpp, and lay out regions, patches and texels in patch order. Texels are chart
+/// cells clipped exactly to the region's triangulation, so texel areas sum to the region's
+/// area; each texel is owned by the patch that covers most of it.
 
 #include "exitance/mesh/scene_mesh.h"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <map>
 #include <numeric>
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <glm/geometric.hpp>
 
-#include "mesh_io.h"
-#include "triangulate.h"
+#include "scene_mesh_steps.h"
 
 namespace exitance::mesh {
 namespace {
 
-using glm::dvec2;
 using glm::dvec3;
-
-/// One planar face before triangulation: loops in world space, plus what it carries.
-struct FaceInput {
-    std::string name;
-    int surface = -1;
-    int box_face = -1;
-    int material = -1;
-    scene::BoundaryCondition bc;
-    bool two_sided = false;
-    std::vector<std::vector<dvec3>> loops;  ///< first: outer, counter-clockwise from the front
-    /// Boundary segments in world space (mesh regions give segments, not ordered loops).
-    std::vector<std::array<dvec3, 2>> segments;
-    dvec3 normal{0.0};
-    dvec3 u_hint{0.0};  ///< chart axis: the first edge of the outer boundary
-};
-
-dvec3 newell_normal(const std::vector<dvec3>& loop) {
-    dvec3 n{0.0};
-    for (std::size_t k = 0; k < loop.size(); ++k) {
-        const dvec3& a = loop[k];
-        const dvec3& b = loop[(k + 1) % loop.size()];
-        n += glm::cross(a, b);
-    }
-    return n * 0.5;  // |n| is the loop's area
-}
-
-const scene::BoundaryCondition& face_bc(const scene::Surface& s, int face) {
-    return s.face_bc[face] ? *s.face_bc[face] : s.bc;
-}
-
-void add_box_faces(const scene::Surface& s, int surface, std::vector<FaceInput>& out) {
-    const dvec3 lo = s.box_min, hi = s.box_max;
-    // Corners of each face, counter-clockwise seen from inside the box (the front).
-    const std::array<std::array<dvec3, 4>, 6> quads = {{
-        {{{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}}},  // floor
-        {{{lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}},  // ceiling
-        {{{lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {lo.x, lo.y, hi.z}}},  // x-
-        {{{hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}}},  // x+
-        {{{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, lo.y, lo.z}}},  // y-
-        {{{lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}}},  // y+
-    }};
-    for (int f = 0; f < 6; ++f) {
-        FaceInput in;
-        in.name = s.name + "/" + scene::kBoxFaces[f];
-        in.surface = surface;
-        in.box_face = f;
-        in.material = s.face_material[f] >= 0 ? s.face_material[f] : s.material;
-        in.bc = face_bc(s, f);
-        in.two_sided = s.two_sided;
-        in.loops.push_back({quads[f].begin(), quads[f].end()});
-        out.push_back(std::move(in));
-    }
-}
-
-/// Groups mesh-file faces into planar regions: connected (shared edge) faces of one group and
-/// material that lie in one plane. Each region's boundary is its edges used by one face only.
-void add_mesh_faces(const scene::Case& c, const scene::Surface& s, int surface,
-                    std::vector<FaceInput>& out, std::vector<std::string>& warnings) {
-    FileMesh fm = load_mesh_file(s.mesh_path, s.shape_loc);
-    for (auto& w : fm.warnings) warnings.push_back(std::move(w));
-    const std::size_t n = fm.faces.size();
-    std::vector<std::vector<dvec3>> pts(n);
-    std::vector<dvec3> normal(n);
-    dvec3 lo{std::numeric_limits<double>::max()}, hi{-std::numeric_limits<double>::max()};
-    for (std::size_t f = 0; f < n; ++f) {
-        for (const auto& p : fm.faces[f].vertices) {
-            pts[f].push_back(s.transform.apply_point(p));
-            lo = glm::min(lo, pts[f].back());
-            hi = glm::max(hi, pts[f].back());
-        }
-        normal[f] = glm::normalize(newell_normal(pts[f]));
-    }
-    const double tol = 1e-9 * std::max(1.0, glm::length(hi - lo));
-    auto key = [&](const dvec3& p) {
-        return std::array<long long, 3>{std::llround(p.x / tol), std::llround(p.y / tol),
-                                        std::llround(p.z / tol)};
-    };
-    using Key = std::array<long long, 3>;
-    std::map<std::pair<Key, Key>, std::vector<std::size_t>> edge_faces;
-    for (std::size_t f = 0; f < n; ++f) {
-        for (std::size_t k = 0; k < pts[f].size(); ++k) {
-            Key a = key(pts[f][k]), b = key(pts[f][(k + 1) % pts[f].size()]);
-            edge_faces[std::minmax(a, b)].push_back(f);
-        }
-    }
-    auto same_region = [&](std::size_t f, std::size_t g) {
-        if (fm.faces[f].group != fm.faces[g].group) return false;
-        if (fm.faces[f].material != fm.faces[g].material) return false;
-        if (glm::dot(normal[f], normal[g]) < 1.0 - 1e-9) return false;
-        return std::abs(glm::dot(normal[f], pts[g][0] - pts[f][0])) <= 1e3 * tol;
-    };
-    std::vector<int> comp(n, -1);
-    int ncomp = 0;
-    for (std::size_t f0 = 0; f0 < n; ++f0) {
-        if (comp[f0] >= 0) continue;
-        std::vector<std::size_t> stack{f0};
-        comp[f0] = ncomp;
-        while (!stack.empty()) {
-            const std::size_t f = stack.back();
-            stack.pop_back();
-            for (std::size_t k = 0; k < pts[f].size(); ++k) {
-                Key a = key(pts[f][k]), b = key(pts[f][(k + 1) % pts[f].size()]);
-                for (std::size_t g : edge_faces[std::minmax(a, b)]) {
-                    if (comp[g] < 0 && same_region(f0, g)) {
-                        comp[g] = ncomp;
-                        stack.push_back(g);
-                    }
-                }
-            }
-        }
-        ++ncomp;
-    }
-    std::vector<FaceInput> regions(static_cast<std::size_t>(ncomp));
-    for (std::size_t f = 0; f < n; ++f) {
-        FaceInput& in = regions[static_cast<std::size_t>(comp[f])];
-        if (in.surface < 0) {
-            const FileFace& ff = fm.faces[f];
-            in.name = ff.group.empty() ? s.name : s.name + "/" + ff.group;
-            in.surface = surface;
-            in.material = s.material;
-            if (!ff.material.empty()) {
-                const int m = c.find_material(ff.material);
-                if (m >= 0) {
-                    in.material = m;
-                } else {
-                    warnings.push_back(fmt::format(
-                        "{}: usemtl '{}' names no [[material]]; surface '{}' uses '{}'",
-                        s.mesh_path.string(), ff.material, s.name, c.materials[s.material].name));
-                }
-            }
-            in.bc = s.bc;
-            in.two_sided = s.two_sided;
-            in.normal = normal[f];
-            in.u_hint = pts[f][1] - pts[f][0];
-        }
-        // Boundary: edges no other face of the same region shares.
-        for (std::size_t k = 0; k < pts[f].size(); ++k) {
-            const dvec3& a = pts[f][k];
-            const dvec3& b = pts[f][(k + 1) % pts[f].size()];
-            int shared = 0;
-            for (std::size_t g : edge_faces[std::minmax(key(a), key(b))]) {
-                if (comp[g] == comp[f]) ++shared;
-            }
-            if (shared == 1) in.segments.push_back({a, b});
-        }
-    }
-    for (auto& r : regions) {
-        if (!r.segments.empty()) out.push_back(std::move(r));
-    }
-}
-
-void collect_faces(const scene::Case& c, std::vector<FaceInput>& faces,
-                   std::vector<std::string>& warnings) {
-    for (std::size_t si = 0; si < c.surfaces.size(); ++si) {
-        const scene::Surface& s = c.surfaces[si];
-        const int surface = static_cast<int>(si);
-        auto simple = [&](std::vector<std::vector<dvec3>> loops) {
-            FaceInput in;
-            in.name = s.name;
-            in.surface = surface;
-            in.material = s.material;
-            in.bc = s.bc;
-            in.two_sided = s.two_sided;
-            for (auto& loop : loops) {
-                for (auto& p : loop) p = s.transform.apply_point(p);
-            }
-            in.loops = std::move(loops);
-            faces.push_back(std::move(in));
-        };
-        switch (s.kind) {
-            case scene::ShapeKind::box: {
-                std::size_t first = faces.size();
-                add_box_faces(s, surface, faces);
-                for (std::size_t k = first; k < faces.size(); ++k) {
-                    for (auto& p : faces[k].loops[0]) p = s.transform.apply_point(p);
-                }
-                break;
-            }
-            case scene::ShapeKind::rectangle:
-                simple({{s.origin, s.origin + s.u, s.origin + s.u + s.v, s.origin + s.v}});
-                break;
-            case scene::ShapeKind::polygon: {
-                std::vector<std::vector<dvec3>> loops{s.polygon};
-                for (const auto& h : s.holes) loops.push_back(h);
-                simple(std::move(loops));
-                break;
-            }
-            case scene::ShapeKind::mesh:
-                add_mesh_faces(c, s, surface, faces, warnings);
-                break;
-        }
-    }
-}
-
-/// Area and centroid of a convex polygon (counter-clockwise).
-void polygon_moments(const std::vector<dvec2>& poly, double& area, dvec2& moment) {
-    area = 0.0;
-    moment = dvec2(0.0);
-    for (std::size_t k = 0; k < poly.size(); ++k) {
-        const dvec2& a = poly[k];
-        const dvec2& b = poly[(k + 1) % poly.size()];
-        const double w = a.x * b.y - b.x * a.y;
-        area += w;
-        moment += (a + b) * w;
-    }
-    area *= 0.5;
-    moment /= 6.0;  // = centroid * area
-}
-
-/// Sutherland-Hodgman: keeps the part of `poly` with coord[axis] * sign >= bound * sign.
-void clip(std::vector<dvec2>& poly, int axis, double bound, double sign,
-          std::vector<dvec2>& scratch) {
-    scratch.clear();
-    const std::size_t n = poly.size();
-    for (std::size_t k = 0; k < n; ++k) {
-        const dvec2& a = poly[k];
-        const dvec2& b = poly[(k + 1) % n];
-        const double da = (a[axis] - bound) * sign, db = (b[axis] - bound) * sign;
-        if (da >= 0) scratch.push_back(a);
-        if ((da >= 0) != (db >= 0)) {
-            const double t = da / (da - db);
-            dvec2 p = a + (b - a) * t;
-            p[axis] = bound;  // exact on the cell edge, so neighbouring cells tile exactly
-            scratch.push_back(p);
-        }
-    }
-    poly.swap(scratch);
-}
-
-/// Keeps the part of convex `poly` left of the directed line a -> b.
-void clip_half_plane(std::vector<dvec2>& poly, const dvec2& a, const dvec2& b,
-                     std::vector<dvec2>& scratch) {
-    scratch.clear();
-    const dvec2 d = b - a;
-    const auto side = [&](const dvec2& p) { return d.x * (p.y - a.y) - d.y * (p.x - a.x); };
-    const std::size_t n = poly.size();
-    for (std::size_t k = 0; k < n; ++k) {
-        const dvec2& p = poly[k];
-        const dvec2& q = poly[(k + 1) % n];
-        const double sp = side(p), sq = side(q);
-        if (sp >= 0) scratch.push_back(p);
-        if ((sp >= 0) != (sq >= 0)) scratch.push_back(p + (q - p) * (sp / (sp - sq)));
-    }
-    poly.swap(scratch);
-}
-
-std::int64_t default_texel_limit() {
-    // Each texel costs about 200 bytes across mesh and solver arrays; allow half of RAM.
-    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-    const double bytes = pages > 0 && page > 0 ? double(pages) * double(page) : 8e9;
-    return static_cast<std::int64_t>(0.5 * bytes / 200.0);
-}
-
-/// Area (and first moment) of triangle `tri` inside chart cell (i, j) of face f.
-double cell_overlap(const Face& f, const std::array<dvec2, 3>& tri, int i, int j, dvec2& moment,
-                    std::vector<dvec2>& poly, std::vector<dvec2>& scratch) {
-    poly.assign(tri.begin(), tri.end());
-    const double x0 = f.lo.x + i * f.cell.x, y0 = f.lo.y + j * f.cell.y;
-    clip(poly, 0, x0, 1.0, scratch);
-    if (poly.size() >= 3) clip(poly, 0, x0 + f.cell.x, -1.0, scratch);
-    if (poly.size() >= 3) clip(poly, 1, y0, 1.0, scratch);
-    if (poly.size() >= 3) clip(poly, 1, y0 + f.cell.y, -1.0, scratch);
-    if (poly.size() < 3) return 0.0;
-    double a;
-    polygon_moments(poly, a, moment);
-    return a;
-}
-
-/// The face's triangles clipped against its chart cells: per cell the covered area, its
-/// first moment, and the triangle covering the most of it (-1: none).
-struct Cover {
-    std::vector<double> area;
-    std::vector<dvec2> moment;
-    std::vector<int> owner;
-};
-
-Cover cover_cells(const Face& f) {
-    const std::size_t ncell = std::size_t(f.nu) * std::size_t(f.nv);
-    Cover c{std::vector<double>(ncell, 0.0), std::vector<dvec2>(ncell, dvec2(0.0)),
-            std::vector<int>(ncell, -1)};
-    std::vector<double> best(ncell, 0.0);
-    std::vector<dvec2> poly, scratch;
-    for (std::size_t t = 0; t < f.triangles.size(); ++t) {
-        const auto& tri = f.triangles[t];
-        const dvec2 tlo = glm::min(tri[0], glm::min(tri[1], tri[2])) - f.lo;
-        const dvec2 thi = glm::max(tri[0], glm::max(tri[1], tri[2])) - f.lo;
-        const int i0 = std::clamp(int(std::floor(tlo.x / f.cell.x)), 0, f.nu - 1);
-        const int i1 = std::clamp(int(std::floor(thi.x / f.cell.x)), 0, f.nu - 1);
-        const int j0 = std::clamp(int(std::floor(tlo.y / f.cell.y)), 0, f.nv - 1);
-        const int j1 = std::clamp(int(std::floor(thi.y / f.cell.y)), 0, f.nv - 1);
-        for (int j = j0; j <= j1; ++j) {
-            for (int i = i0; i <= i1; ++i) {
-                dvec2 mom;
-                const double a = cell_overlap(f, tri, i, j, mom, poly, scratch);
-                if (a <= 0.0) continue;
-                const std::size_t id = std::size_t(j) * std::size_t(f.nu) + std::size_t(i);
-                c.area[id] += a;
-                c.moment[id] += mom;
-                if (a > best[id]) {
-                    best[id] = a;
-                    c.owner[id] = static_cast<int>(t);
-                }
-            }
-        }
-    }
-    return c;
-}
-
-/// Size wanted at a point: the value of the chart cell it falls in.
-SizeField size_field(const Face& f) {
-    return [&f](const dvec2& p) {
-        const int i = std::clamp(int(std::floor((p.x - f.lo.x) / f.cell.x)), 0, f.nu - 1);
-        const int j = std::clamp(int(std::floor((p.y - f.lo.y) / f.cell.y)), 0, f.nv - 1);
-        return f.size_m[std::size_t(j) * std::size_t(f.nu) + std::size_t(i)];
-    };
-}
-
-double mesh_tolerance(const std::vector<Face>& faces) {
-    double extent = 1.0;
-    for (const Face& f : faces) {
-        for (const auto& [a, b] : f.boundary) {
-            extent = std::max({extent, glm::length(f.to3(a)), glm::length(f.to3(b))});
-        }
-    }
-    return 1e-9 * extent;
-}
-
-/// Squared distance from q to the nearest of the face's boundary segments.
-double boundary_distance2(const Face& f, const dvec2& q) {
-    double best = std::numeric_limits<double>::max();
-    for (const auto& [a, b] : f.boundary) {
-        const dvec2 d = b - a;
-        const double len2 = glm::dot(d, d);
-        const double s = len2 > 0.0 ? std::clamp(glm::dot(q - a, d) / len2, 0.0, 1.0) : 0.0;
-        const dvec2 off = q - (a + s * d);
-        best = std::min(best, glm::dot(off, off));
-    }
-    return best;
-}
-
-/// The triangle vertices of a face that lie on its boundary, in world space.
-std::vector<dvec3> boundary_vertices(const Face& f, double tol) {
-    std::vector<dvec2> seen;
-    std::vector<dvec3> out;
-    for (const auto& tri : f.triangles) {
-        for (const dvec2& q : tri) {
-            if (boundary_distance2(f, q) > tol * tol) continue;
-            bool dup = false;
-            for (const dvec2& s : seen) dup = dup || glm::dot(s - q, s - q) <= tol * tol;
-            if (dup) continue;
-            seen.push_back(q);
-            out.push_back(f.to3(q));
-        }
-    }
-    return out;
-}
-
-struct Box3 {
-    dvec3 lo{std::numeric_limits<double>::max()}, hi{-std::numeric_limits<double>::max()};
-    [[nodiscard]] bool touches(const Box3& o, double tol) const {
-        return glm::all(glm::lessThanEqual(lo, o.hi + tol)) &&
-               glm::all(glm::lessThanEqual(o.lo, hi + tol));
-    }
-};
-
-Box3 face_box(const Face& f) {
-    Box3 b;
-    for (const auto& [p, q] : f.boundary) {
-        for (const dvec3& w : {f.to3(p), f.to3(q)}) {
-            b.lo = glm::min(b.lo, w);
-            b.hi = glm::max(b.hi, w);
-        }
-    }
-    return b;
-}
-
-/// Whether two coplanar faces compete for the same side of their plane: they face the same
-/// way, or one of them is seen from both sides.
-bool same_side(const Face& a, const Face& b) {
-    return glm::dot(a.normal, b.normal) > 0.0 || a.two_sided || b.two_sided;
-}
-
-bool coplanar(const Face& a, const Face& b, double tol) {
-    return std::abs(std::abs(glm::dot(a.normal, b.normal)) - 1.0) <= 1e-9 &&
-           std::abs(glm::dot(b.origin - a.origin, a.normal)) <= tol;
-}
-
-std::string overlap_names(const std::string& over, const std::string& under) {
-    return over == under ? fmt::format("two faces of surface '{}'", over)
-                         : fmt::format("surfaces '{}' and '{}'", under, over);
-}
-
-/// Where a later surface lies in the plane of an earlier one on the same side (a rug on a
-/// floor, a picture on a wall), the later covers the earlier: the covered part is cut out of
-/// the earlier face, so the light landing there is received, reflected and absorbed once (two
-/// faces in one plane would otherwise both take it, or neither). A two-sided face under a
-/// one-sided one cannot lose one side only; warn_coplanar_overlaps reports it.
-void cut_covered_faces(const scene::Case& c, const std::vector<FaceInput>& inputs,
-                       std::vector<Face>& faces, std::vector<std::string>& warnings, double tol) {
-    const std::size_t n = faces.size();
-    std::vector<Box3> boxes(n);
-    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(faces[k]);
-    const SizeField whole = [](const dvec2&) { return 1e30; };
-    std::vector<std::vector<Triangle2>> coarse(n);
-    auto triangles = [&](std::size_t k) -> const std::vector<Triangle2>& {
-        if (coarse[k].empty()) coarse[k] = triangulate_region(faces[k].boundary, {}, whole, tol);
-        return coarse[k];
-    };
-    for (std::size_t b = 1; b < n; ++b) {
-        for (std::size_t a = 0; a < b; ++a) {
-            Face& under = faces[a];
-            const Face& over = faces[b];
-            if (!boxes[a].touches(boxes[b], tol) || !coplanar(under, over, tol)) continue;
-            if (!same_side(under, over) || (under.two_sided && !over.two_sided)) continue;
-            std::vector<Triangle2> cover;
-            for (const Triangle2& t : triangles(b)) {
-                cover.push_back({under.to2(over.to3(t[0])), under.to2(over.to3(t[1])),
-                                 under.to2(over.to3(t[2]))});
-            }
-            const Difference d = subtract_triangles(triangles(a), cover);
-            const double whole_m2 = d.left_m2 + d.removed_m2;
-            if (d.removed_m2 <= 1e-6 * whole_m2) continue;  // they only touch
-            const FaceInput& in = inputs[a];
-            if (d.boundary.empty() || d.left_m2 <= 1e-6 * whole_m2) {
-                throw scene::InputError(
-                    c.surfaces[static_cast<std::size_t>(in.surface)].loc,
-                    fmt::format("surface '{}' lies entirely under '{}' in one plane, so none of "
-                                "it can be seen; remove one of them or move it off the other",
-                                in.name, inputs[b].name));
-            }
-            under.boundary = d.boundary;
-            coarse[a].clear();
-            boxes[a] = face_box(under);
-            warnings.push_back(fmt::format(
-                "{} overlap in one plane over {:.4g} m^2: the later, '{}', covers the earlier "
-                "there, and that part of '{}' is left out",
-                overlap_names(inputs[b].name, in.name), d.removed_m2, inputs[b].name, in.name));
-        }
-    }
-}
-
-/// Boundary vertices of `from` that sit inside an edge of `to`'s boundary where `to` has no
-/// vertex (T-junctions), in `to`'s frame.
-std::vector<dvec2> missing_vertices(const Face& to, const std::vector<dvec3>& to_vertices,
-                                    const std::vector<dvec3>& from_vertices, double tol) {
-    std::vector<dvec2> out;
-    for (const dvec3& p : from_vertices) {
-        if (std::abs(glm::dot(p - to.origin, to.normal)) > tol) continue;
-        const dvec2 q = to.to2(p);
-        if (boundary_distance2(to, q) > tol * tol) continue;
-        bool have = false;
-        for (const dvec3& w : to_vertices) have = have || glm::distance(w, p) <= tol;
-        if (!have) out.push_back(q);
-    }
-    return out;
-}
-
-/// Triangulates the marked faces, then makes shared boundaries conform: a vertex of one
-/// face's triangulation on another's boundary becomes a vertex there too, re-meshing that
-/// face, until no face gains a point. Returns the T-junctions left (0 unless the rounds ran
-/// out).
-std::size_t conform(std::vector<Face>& faces, std::vector<char> dirty, double tol) {
-    const std::size_t n = faces.size();
-    std::vector<Box3> boxes(n);
-    std::vector<std::vector<dvec3>> verts(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        boxes[k] = face_box(faces[k]);
-        if (!dirty[k]) verts[k] = boundary_vertices(faces[k], tol);
-    }
-    // A pair can gain vertices only where one side was re-meshed since it was last compared.
-    std::vector<char> changed(n, 1);
-    constexpr int kRounds = 8;
-    std::size_t left = 0;
-    for (int round = 0; round <= kRounds; ++round) {
-        for (std::size_t k = 0; k < n; ++k) {
-            if (!dirty[k]) continue;
-            Face& f = faces[k];
-            f.triangles = triangulate_region(f.boundary, f.splits, size_field(f), tol);
-            verts[k] = boundary_vertices(f, tol);
-        }
-        std::fill(dirty.begin(), dirty.end(), 0);
-        left = 0;
-        for (std::size_t a = 0; a < n; ++a) {
-            for (std::size_t b = 0; b < n; ++b) {
-                if (a == b || !(changed[a] || changed[b]) || !boxes[a].touches(boxes[b], tol)) {
-                    continue;
-                }
-                std::vector<dvec2> gain = missing_vertices(faces[a], verts[a], verts[b], tol);
-                left += gain.size();
-                if (round == kRounds || gain.empty()) continue;
-                faces[a].splits.insert(faces[a].splits.end(), gain.begin(), gain.end());
-                dirty[a] = 1;
-            }
-        }
-        if (left == 0) break;
-        changed = dirty;
-    }
-    return left;
-}
-
-/// A texel before it is placed in patch order.
-struct TexelRecord {
-    int cell = 0;          ///< in the face's (front) chart: j * nu + i
-    double area = 0.0, fraction = 0.0;
-    dvec3 position{0.0};
-    int old = -1;          ///< its index in the previous texel order (repatch)
-};
-
-/// Gives each triangle that owns no texel the texel it covers most, taken from a triangle
-/// that owns others, so that every triangle is a patch and the patches tile the face (small
-/// triangles along a finely split boundary can lose every cell to larger neighbours).
-void steal_texels(const Face& f, std::vector<std::vector<const TexelRecord*>>& owned) {
-    std::vector<int> owner_of;  // per cell: the triangle owning its texel (-1: none)
-    std::vector<dvec2> poly, scratch;
-    for (std::size_t t = 0; t < f.triangles.size(); ++t) {
-        if (!owned[t].empty()) continue;
-        if (owner_of.empty()) {
-            owner_of.assign(std::size_t(f.nu) * std::size_t(f.nv), -1);
-            for (std::size_t o = 0; o < owned.size(); ++o) {
-                for (const TexelRecord* r : owned[o]) owner_of[std::size_t(r->cell)] = int(o);
-            }
-        }
-        const auto& tri = f.triangles[t];
-        const dvec2 lo = glm::min(tri[0], glm::min(tri[1], tri[2])) - f.lo;
-        const dvec2 hi = glm::max(tri[0], glm::max(tri[1], tri[2])) - f.lo;
-        double best = 0.0;
-        int cell = -1;
-        for (int j = std::max(0, int(lo.y / f.cell.y)); j <= std::min(f.nv - 1, int(hi.y / f.cell.y)); ++j) {
-            for (int i = std::max(0, int(lo.x / f.cell.x)); i <= std::min(f.nu - 1, int(hi.x / f.cell.x)); ++i) {
-                const int id = j * f.nu + i;
-                const int o = owner_of[std::size_t(id)];
-                if (o < 0 || owned[std::size_t(o)].size() < 2) continue;
-                dvec2 mom;
-                const double a = cell_overlap(f, tri, i, j, mom, poly, scratch);
-                if (a > best) {
-                    best = a;
-                    cell = id;
-                }
-            }
-        }
-        if (cell < 0) continue;
-        auto& from = owned[std::size_t(owner_of[std::size_t(cell)])];
-        const auto it = std::find_if(from.begin(), from.end(),
-                                     [&](const TexelRecord* r) { return r->cell == cell; });
-        owned[t].push_back(*it);
-        from.erase(it);
-        owner_of[std::size_t(cell)] = static_cast<int>(t);
-    }
-}
 
 /// Patch triangles smaller than a texel may own none: they occlude but do not shoot, and
 /// their area's flux leaves from a neighbour's triangle. One warning lists the worst surfaces.
@@ -597,6 +45,44 @@ void warn_silent_triangles(SceneMesh& m, const MeshSettings& settings) {
         settings.patch_size_m / settings.texel_size_m));
 }
 
+/// Appends one triangle of a face's front side (its world corners `p`) to the occluders.
+void add_occluder(Occluders& o, const dvec3 (&p)[3], int region) {
+    for (int q = 0; q < 3; ++q) {
+        o.indices.push_back(static_cast<std::uint32_t>(o.vertices.size()));
+        o.vertices.emplace_back(p[q]);
+    }
+    o.region.push_back(region);
+}
+
+/// Appends the patch of one triangle (world corners `p`, wound for this side) and, after the
+/// texels already laid out, the texels it owns; each texel's record's `old` goes to `old`.
+void add_patch(SceneMesh& m, const Face& f, int side, int region, const dvec3 (&p)[3],
+               const std::vector<const TexelRecord*>& owned, std::vector<std::int32_t>& old) {
+    Patch pa;
+    pa.region = region;
+    for (int q = 0; q < 3; ++q) pa.p[q] = p[q];
+    pa.centroid = (p[0] + p[1] + p[2]) / 3.0;
+    pa.normal = m.regions[static_cast<std::size_t>(region)].normal;
+    pa.shape_area_m2 = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+    pa.first_texel = static_cast<int>(m.texels.size());
+    const int patch = static_cast<int>(m.patches.size());
+    for (const TexelRecord* rec : owned) {
+        const int i = rec->cell % f.nu, j = rec->cell / f.nu;
+        m.texels.position.push_back(rec->position);
+        m.texels.area_m2.push_back(rec->area);
+        m.texels.cell_fraction.push_back(rec->fraction);
+        m.texels.patch.push_back(patch);
+        m.texels.region.push_back(region);
+        // Chart (i, j) in this side's frame: the back side has u and v swapped.
+        m.texels.i.push_back(side == 0 ? i : j);
+        m.texels.j.push_back(side == 0 ? j : i);
+        old.push_back(rec->old);
+        pa.area_m2 += rec->area;
+    }
+    pa.texel_count = static_cast<int>(owned.size());
+    m.patches.push_back(pa);
+}
+
 /// Rebuilds patches, the patch-major texel order and the occluders from every face's
 /// triangles; records[r] are region r's texels. Triangles that own no texel stay occluders
 /// but do not shoot (their area's texels belong to neighbours). Returns each new texel's
@@ -616,111 +102,19 @@ std::vector<std::int32_t> assemble(SceneMesh& m,
             const int region = f.region + side;
             Region& r = m.regions[static_cast<std::size_t>(region)];
             r.first_patch = static_cast<int>(m.patches.size());
-            std::vector<std::vector<const TexelRecord*>> owned(f.triangles.size());
-            for (const TexelRecord& rec : records[static_cast<std::size_t>(region)]) {
-                int t = cover.owner[static_cast<std::size_t>(rec.cell)];
-                if (t < 0) {  // numerically uncovered: the triangle with the nearest centroid
-                    const dvec2 q = f.to2(rec.position);
-                    double best = std::numeric_limits<double>::max();
-                    for (std::size_t n = 0; n < f.triangles.size(); ++n) {
-                        const auto& tri = f.triangles[n];
-                        const dvec2 c = (tri[0] + tri[1] + tri[2]) / 3.0;
-                        if (glm::dot(c - q, c - q) < best) {
-                            best = glm::dot(c - q, c - q);
-                            t = static_cast<int>(n);
-                        }
-                    }
-                }
-                owned[static_cast<std::size_t>(t)].push_back(&rec);
-            }
-            steal_texels(f, owned);
+            const std::vector<std::vector<const TexelRecord*>> owned =
+                own_texels(f, cover, records[static_cast<std::size_t>(region)]);
             for (std::size_t t = 0; t < f.triangles.size(); ++t) {
                 dvec3 p[3];
                 for (int q = 0; q < 3; ++q) p[q] = f.to3(f.triangles[t][q]);
                 if (side == 1) std::swap(p[1], p[2]);
-                if (side == 0) {
-                    for (int q = 0; q < 3; ++q) {
-                        m.occluders.indices.push_back(
-                            static_cast<std::uint32_t>(m.occluders.vertices.size()));
-                        m.occluders.vertices.emplace_back(p[q]);
-                    }
-                    m.occluders.region.push_back(region);
-                }
-                if (owned[t].empty()) continue;
-                Patch pa;
-                pa.region = region;
-                for (int q = 0; q < 3; ++q) pa.p[q] = p[q];
-                pa.centroid = (p[0] + p[1] + p[2]) / 3.0;
-                pa.normal = r.normal;
-                pa.shape_area_m2 = 0.5 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
-                pa.first_texel = static_cast<int>(m.texels.size());
-                const int patch = static_cast<int>(m.patches.size());
-                for (const TexelRecord* rec : owned[t]) {
-                    const int i = rec->cell % f.nu, j = rec->cell / f.nu;
-                    m.texels.position.push_back(rec->position);
-                    m.texels.area_m2.push_back(rec->area);
-                    m.texels.cell_fraction.push_back(rec->fraction);
-                    m.texels.patch.push_back(patch);
-                    m.texels.region.push_back(region);
-                    // Chart (i, j) in this side's frame: the back side has u and v swapped.
-                    m.texels.i.push_back(side == 0 ? i : j);
-                    m.texels.j.push_back(side == 0 ? j : i);
-                    old.push_back(rec->old);
-                    pa.area_m2 += rec->area;
-                }
-                pa.texel_count = static_cast<int>(owned[t].size());
-                m.patches.push_back(pa);
+                if (side == 0) add_occluder(m.occluders, p, region);
+                if (!owned[t].empty()) add_patch(m, f, side, region, p, owned[t], old);
             }
             r.patch_count = static_cast<int>(m.patches.size()) - r.first_patch;
         }
     }
     return old;
-}
-
-/// Warns about regions that still overlap in one plane on the same side after
-/// cut_covered_faces: which of the two a ray or the item buffer sees there is arbitrary.
-void warn_coplanar_overlaps(SceneMesh& m, double tol) {
-    const std::size_t n = m.faces.size();
-    std::vector<Box3> boxes(n);
-    for (std::size_t k = 0; k < n; ++k) boxes[k] = face_box(m.faces[k]);
-    std::vector<dvec2> poly, scratch;
-    for (std::size_t a = 0; a < n; ++a) {
-        const Face& fa = m.faces[a];
-        for (std::size_t b = a + 1; b < n; ++b) {
-            const Face& fb = m.faces[b];
-            if (!boxes[a].touches(boxes[b], tol) || !coplanar(fa, fb, tol)) continue;
-            if (!same_side(fa, fb)) continue;  // back to back: each is seen from its own side
-            // Overlap area: every triangle of b clipped by every triangle of a, in a's frame.
-            double overlap = 0.0;
-            for (const auto& tb : fb.triangles) {
-                std::array<dvec2, 3> q = {fa.to2(fb.to3(tb[0])), fa.to2(fb.to3(tb[1])),
-                                          fa.to2(fb.to3(tb[2]))};
-                const double orient = (q[1].x - q[0].x) * (q[2].y - q[0].y) -
-                                      (q[1].y - q[0].y) * (q[2].x - q[0].x);
-                if (orient < 0.0) std::swap(q[1], q[2]);
-                for (const auto& ta : fa.triangles) {
-                    poly.assign(q.begin(), q.end());
-                    for (int e = 0; e < 3 && poly.size() >= 3; ++e) {
-                        clip_half_plane(poly, ta[e], ta[(e + 1) % 3], scratch);
-                    }
-                    if (poly.size() < 3) continue;
-                    double area;
-                    dvec2 mom;
-                    polygon_moments(poly, area, mom);
-                    overlap += std::max(0.0, area);
-                }
-            }
-            const Region& ra = m.regions[static_cast<std::size_t>(fa.region)];
-            const Region& rb = m.regions[static_cast<std::size_t>(fb.region)];
-            if (overlap > 1e-6 * std::min(ra.area_m2, rb.area_m2)) {
-                // What cut_covered_faces could not cut: a two-sided face under a one-sided one.
-                m.warnings.push_back(fmt::format(
-                    "{} overlap in one plane over {:.4g} m^2: which one is seen there is "
-                    "arbitrary; make '{}' one-sided, or move '{}' off it",
-                    overlap_names(rb.name, ra.name), overlap, ra.name, rb.name));
-            }
-        }
-    }
 }
 
 /// A reference to a part of a mesh ("model/top") can only be checked once the mesh is read:
@@ -760,6 +154,54 @@ std::pair<std::size_t, std::size_t> face_cell(const SceneMesh& m, std::size_t t)
     return {static_cast<std::size_t>(r.face), std::size_t(j) * std::size_t(f.nu) + std::size_t(i)};
 }
 
+/// Adds face k's regions, front then back (for a two-sided input), with a chart each, and
+/// records its area and name; the back mirrors the front's frame.
+void add_regions(SceneMesh& m, const FaceInput& in, std::size_t k, double area_m2) {
+    Face& face = m.faces[k];
+    face.region = static_cast<int>(m.regions.size());
+    for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) {
+        Region r;
+        r.name = in.name;
+        r.surface = in.surface;
+        r.box_face = in.box_face;
+        r.back = side == 1;
+        r.material = in.material;
+        r.bc = in.bc;
+        r.area_m2 = area_m2;
+        r.face = static_cast<int>(k);
+        // The back side mirrors the frame: swapping u and v flips u x v.
+        r.origin = face.to3(face.lo);
+        r.u = side == 0 ? face.u : face.v;
+        r.v = side == 0 ? face.v : face.u;
+        r.normal = side == 0 ? face.normal : -face.normal;
+        Chart ch;
+        ch.region = static_cast<int>(m.regions.size());
+        ch.origin = r.origin;
+        ch.du = r.u * (side == 0 ? face.cell.x : face.cell.y);
+        ch.dv = r.v * (side == 0 ? face.cell.y : face.cell.x);
+        ch.nu = side == 0 ? face.nu : face.nv;
+        ch.nv = side == 0 ? face.nv : face.nu;
+        r.chart = static_cast<int>(m.charts.size());
+        m.charts.push_back(ch);
+        m.total_area_m2 += r.area_m2;
+        if (std::find(m.surface_names.begin(), m.surface_names.end(), r.name) ==
+            m.surface_names.end()) {
+            m.surface_names.push_back(r.name);
+        }
+        m.regions.push_back(std::move(r));
+    }
+}
+
+/// The scene's bounds: those of the occluder vertices (every surface once).
+void set_bounds(SceneMesh& m) {
+    m.bounds_min = dvec3(std::numeric_limits<double>::max());
+    m.bounds_max = dvec3(-std::numeric_limits<double>::max());
+    for (const auto& p : m.occluders.vertices) {
+        m.bounds_min = glm::min(m.bounds_min, dvec3(p));
+        m.bounds_max = glm::max(m.bounds_max, dvec3(p));
+    }
+}
+
 }  // namespace
 
 SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
@@ -769,64 +211,8 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
 
     // Plane frames, 2-D boundaries and chart sizes; validate before anything large is
     // allocated.
-    double cells = 0.0;
-    m.faces.resize(inputs.size());
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-        FaceInput& in = inputs[k];
-        const scene::Surface& s = c.surfaces[static_cast<std::size_t>(in.surface)];
-        if (!in.loops.empty()) {
-            const dvec3 n = newell_normal(in.loops[0]);
-            if (glm::length(n) <= 0.0) {
-                throw scene::InputError(s.loc, fmt::format("surface '{}' has zero area", s.name));
-            }
-            in.normal = glm::normalize(n);
-            in.u_hint = in.loops[0][1] - in.loops[0][0];
-            for (const auto& loop : in.loops) {
-                for (std::size_t i = 0; i < loop.size(); ++i) {
-                    in.segments.push_back({loop[i], loop[(i + 1) % loop.size()]});
-                }
-            }
-        }
-        Face& face = m.faces[k];
-        face.normal = in.normal;
-        face.origin = in.segments[0][0];
-        dvec3 u = in.u_hint - glm::dot(in.u_hint, face.normal) * face.normal;
-        if (glm::length(u) < 1e-12) u = glm::cross(face.normal, dvec3(1, 0, 0));
-        if (glm::length(u) < 1e-12) u = glm::cross(face.normal, dvec3(0, 1, 0));
-        face.u = glm::normalize(u);
-        face.v = glm::cross(face.normal, face.u);
-        face.two_sided = in.two_sided;
-        dvec2 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-        for (const auto& [a, b] : in.segments) {
-            const dvec2 a2 = face.to2(a), b2 = face.to2(b);
-            face.boundary.push_back({a2, b2});
-            lo = glm::min(lo, glm::min(a2, b2));
-            hi = glm::max(hi, glm::max(a2, b2));
-        }
-        const dvec2 ext = hi - lo;
-        const double h = settings.texel_size_m;
-        // Counted in double: a texel size 1e-300 of the scene must be refused, not wrap an int.
-        const double nu = std::max(1.0, std::ceil(ext.x / h - 1e-9));
-        const double nv = std::max(1.0, std::ceil(ext.y / h - 1e-9));
-        cells += nu * nv * (in.two_sided ? 2.0 : 1.0);
-        if (!(cells <= double(std::numeric_limits<int>::max()))) continue;  // refused below
-        face.nu = static_cast<int>(nu);
-        face.nv = static_cast<int>(nv);
-        face.lo = lo;
-        face.cell = {ext.x / face.nu, ext.y / face.nv};
-    }
-    const std::int64_t limit = settings.max_texels > 0 ? settings.max_texels : default_texel_limit();
-    if (!(cells <= double(limit))) {
-        throw scene::InputError(
-            c.solver.loc,
-            fmt::format("texel_size_m = {} needs {} texels, more than the {} this machine's "
-                        "memory allows; raise texel_size_m",
-                        settings.texel_size_m,
-                        cells < 1e18          ? fmt::format("up to {:.0f}", cells)
-                        : std::isfinite(cells) ? fmt::format("up to {:.3g}", cells)
-                                               : std::string("more than 1e308"),
-                        limit));
-    }
+    m.faces = frame_faces(c, inputs);
+    size_charts(c, settings, m.faces);
 
     const double tol = mesh_tolerance(m.faces);
     cut_covered_faces(c, inputs, m.faces, m.warnings, tol);
@@ -843,66 +229,22 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
     std::vector<Cover> covers;
     for (std::size_t k = 0; k < inputs.size(); ++k) {
         const FaceInput& in = inputs[k];
-        Face& face = m.faces[k];
+        const Face& face = m.faces[k];
         if (face.triangles.empty()) {
             throw scene::InputError(c.surfaces[static_cast<std::size_t>(in.surface)].loc,
                                     fmt::format("surface '{}' encloses no area", in.name));
         }
         const Cover& cover = covers.emplace_back(cover_cells(face));
-        const double cell_area = face.cell.x * face.cell.y;
-        std::vector<TexelRecord> cover_records;
         double area = 0.0;
-        for (std::size_t id = 0; id < cover.area.size(); ++id) {
-            area += cover.area[id];
-            if (cover.area[id] <= 0.0) continue;
-            cover_records.push_back({static_cast<int>(id), cover.area[id],
-                                     std::min(1.0, cover.area[id] / cell_area),
-                                     face.to3(cover.moment[id] / cover.area[id]), -1});
-        }
-        face.region = static_cast<int>(m.regions.size());
-        for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) {
-            Region r;
-            r.name = in.name;
-            r.surface = in.surface;
-            r.box_face = in.box_face;
-            r.back = side == 1;
-            r.material = in.material;
-            r.bc = in.bc;
-            r.area_m2 = area;
-            r.face = static_cast<int>(k);
-            // The back side mirrors the frame: swapping u and v flips u x v.
-            r.origin = face.to3(face.lo);
-            r.u = side == 0 ? face.u : face.v;
-            r.v = side == 0 ? face.v : face.u;
-            r.normal = side == 0 ? face.normal : -face.normal;
-            Chart ch;
-            ch.region = static_cast<int>(m.regions.size());
-            ch.origin = r.origin;
-            ch.du = r.u * (side == 0 ? face.cell.x : face.cell.y);
-            ch.dv = r.v * (side == 0 ? face.cell.y : face.cell.x);
-            ch.nu = side == 0 ? face.nu : face.nv;
-            ch.nv = side == 0 ? face.nv : face.nu;
-            r.chart = static_cast<int>(m.charts.size());
-            m.charts.push_back(ch);
-            m.total_area_m2 += r.area_m2;
-            if (std::find(m.surface_names.begin(), m.surface_names.end(), r.name) ==
-                m.surface_names.end()) {
-                m.surface_names.push_back(r.name);
-            }
-            m.regions.push_back(std::move(r));
-            records.push_back(cover_records);
-        }
+        const std::vector<TexelRecord> cover_records = texel_records(face, cover, area);
+        add_regions(m, in, k, area);
+        for (int side = 0; side < (in.two_sided ? 2 : 1); ++side) records.push_back(cover_records);
     }
     assemble(m, records, covers);
     check_mesh_part_references(c, m);
     warn_silent_triangles(m, settings);
     warn_coplanar_overlaps(m, tol);
-    m.bounds_min = dvec3(std::numeric_limits<double>::max());
-    m.bounds_max = dvec3(-std::numeric_limits<double>::max());
-    for (const auto& p : m.occluders.vertices) {
-        m.bounds_min = glm::min(m.bounds_min, dvec3(p));
-        m.bounds_max = glm::max(m.bounds_max, dvec3(p));
-    }
+    set_bounds(m);
     return m;
 }
 
@@ -968,24 +310,6 @@ std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch
     old_of = assemble(m, records, covers);
     m.occluders = std::move(occluders);
     return old_of;
-}
-
-std::size_t count_t_junctions(const SceneMesh& m) {
-    const double tol = mesh_tolerance(m.faces);
-    std::vector<std::vector<dvec3>> verts;
-    std::vector<Box3> boxes;
-    for (const Face& f : m.faces) {
-        verts.push_back(boundary_vertices(f, tol));
-        boxes.push_back(face_box(f));
-    }
-    std::size_t count = 0;
-    for (std::size_t a = 0; a < m.faces.size(); ++a) {
-        for (std::size_t b = 0; b < m.faces.size(); ++b) {
-            if (a == b || !boxes[a].touches(boxes[b], tol)) continue;
-            count += missing_vertices(m.faces[a], verts[a], verts[b], tol).size();
-        }
-    }
-    return count;
 }
 
 std::vector<glm::dvec3> region_corners(const SceneMesh& m, int region) {
