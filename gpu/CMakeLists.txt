@@ -1,4 +1,4 @@
-# The OpenGL 4.5 shooting backend through headless EGL (DESIGN.md §4).
+# The OpenGL 4.5 shooting backend through headless EGL (docs/design.md §4.2).
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 set(EXITANCE_SHADERS

@@ -65,13 +65,13 @@ def main():
     lam = [i0 * math.cos(math.radians(g)) if g <= 90.0 else 0.0 for g in gammas]
     lam = [max(0.0, v) if abs(v) > 1e-9 else 0.0 for v in lam]
     ies("cases/validation/v5_lambertian.ies",
-        [("TEST", "V5 of VALIDATION.md: I = 1000 cos(gamma) cd for gamma <= 90, 0 above"),
+        [("TEST", "V5 of docs/validation.md: I = 1000 cos(gamma) cd for gamma <= 90, 0 above"),
          ("MANUFAC", "exitance (synthetic)"), ("LUMINAIRE", "Lambertian downward emitter"),
          ("ISSUEDATE", "2026-12-12")],
         "{:.4f}".format(math.pi * i0), gammas, [0.0], [lam], 0.0)
     flux = math.pi * i0  # the lamp: cd/klm = I / (flux / 1000)
     ldt("cases/validation/v5_lambertian.ldt",
-        "exitance synthetic V5 (VALIDATION.md): I = 1000 cos(gamma) cd for gamma <= 90",
+        "exitance synthetic V5 (docs/validation.md): I = 1000 cos(gamma) cd, gamma<=90",
         1, 24, 37, 5.0, "Lambertian downward emitter", [0, 0, 0, 0, 0, 0, 0, 0, 0], 100.0,
         100.0, flux, 0.0, [15.0 * k for k in range(24)], gammas,
         [[v * 1000.0 / flux for v in lam]])

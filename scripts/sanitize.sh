@@ -9,7 +9,7 @@ seconds=${1:-20}
 ./scripts/setup.sh
 CC=clang CXX=clang++ cmake -S . -B build-san -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DEXITANCE_SANITIZE=ON \
-  -DEXITANCE_FUZZ=ON -DEXITANCE_BUILD_BENCH=OFF -DEXITANCE_WERROR=ON
+  -DEXITANCE_FUZZ=ON -DEXITANCE_BUILD_BENCH=OFF -DEXITANCE_WERROR=ON -DEXITANCE_EXPENSIVE_CHECKS=ON
 cmake --build build-san -j2
 
 # Leaks in Mesa's and LLVM's own allocations (llvmpipe) are theirs, not ours.

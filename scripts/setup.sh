@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages exitance needs (idempotent: only what is missing). clang and
-# its runtime libraries are for the sanitizer build and the fuzzers (scripts/sanitize.sh).
+# its runtime libraries are for the sanitizer build and the fuzzers (scripts/sanitize.sh),
+# clang-format for the format check (scripts/format.sh).
 set -euo pipefail
 pkgs=(
   build-essential cmake ninja-build pkg-config python3
@@ -11,7 +12,7 @@ pkgs=(
   libegl1 libegl-dev libopengl-dev libgl1-mesa-dri libgl-dev
   libceres-dev
   chromium
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -1,6 +1,6 @@
 #pragma once
 /// `exitance fit`: the case's free materials fitted to its measured sensors, then one full
-/// solve at the fitted values (DESIGN.md §7).
+/// solve at the fitted values (docs/design.md §7).
 
 #include <string>
 
@@ -28,7 +28,7 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
 /// (the transport model at the initial reflectances) and after (the final solve).
 report::FitSection fit_section(const Prepared& p, const FitRun& r);
 
-/// fit.json (SPEC "fit", with extensions).
+/// fit.json (docs/format.md §12, with extensions).
 nlohmann::json fit_json(const Prepared& p, const FitRun& r);
 
 }  // namespace exitance::app

@@ -1,4 +1,4 @@
-/// The `exitance` command line (SPEC.md "Commands"). The only place that maps exceptions to
+/// The `exitance` command line (docs/format.md §2, §4). The only place that maps exceptions to
 /// exit codes: 0 success, 2 bad input or usage, 3 max_shots reached, 1 anything else.
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Shared GLSL: the twins of solver/include/exitance/solver/form_factor.h (tested against the
-// C++ float instantiation in tests/gpu) and the stereographic projection of DESIGN.md §4.
+// C++ float instantiation in tests/gpu) and the stereographic projection of docs/design.md §4.2.
 
 const float PI = 3.14159265358979;
 

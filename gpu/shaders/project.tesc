@@ -1,6 +1,6 @@
 // Item-buffer pass, stage 2: straight edges become circular arcs under stereographic
 // projection, so split each edge until it subtends at most u_max_angle from the eye
-// (DESIGN.md §4: about sqrt(8 / resolution) radians keeps wrong-visibility texels rare).
+// (docs/design.md §4.2: about sqrt(8 / resolution) radians keeps wrong-visibility texels rare).
 layout(vertices = 3) out;
 in vec3 v_position[];
 flat in uint v_region[];

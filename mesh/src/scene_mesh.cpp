@@ -1,4 +1,4 @@
-/// Surfaces -> planar regions -> CGAL patches -> texel charts (DESIGN.md §2): build_scene_mesh
+/// Surfaces -> planar regions -> CGAL patches -> texel charts (docs/design.md §2): build_scene_mesh
 /// and repatch put together the steps in faces.cpp, coplanar_overlaps.cpp, conform.cpp and
 /// texel_cover.cpp, and lay out regions, patches and texels in patch order. Texels are chart
 /// cells clipped exactly to the region's triangulation, so texel areas sum to the region's

@@ -1,4 +1,4 @@
-/// sweep.csv and sweep.svg (SPEC.md "sweep").
+/// sweep.csv and sweep.svg (docs/format.md §13).
 
 #include "exitance/report/sweep.h"
 

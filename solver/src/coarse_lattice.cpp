@@ -13,6 +13,7 @@
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/solve.h"
 #include "occluder_scene.h"
+#include "exitance/base/check.h"
 
 namespace exitance::solver {
 namespace {
@@ -205,6 +206,7 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
 
 void add_interpolated(const CoarseLattice& L, const std::vector<double>& node_H,
                       std::vector<double>& texel_H) {
+    EXITANCE_CHECK(node_H.size() == L.size(), "coarse irradiance for another lattice");
     for (std::size_t n = 0; n < L.size(); ++n) {
         for (auto e = L.support_first[n]; e < L.support_first[n + 1]; ++e) {
             const auto k = static_cast<std::size_t>(e);

@@ -1,6 +1,6 @@
 /// The extreme points of a point set, by CGAL: the only points a plane test needs, since every
 /// point of the set is a convex combination of them. Kept in its own translation unit so CGAL
-/// compiles once (DESIGN.md §10).
+/// compiles once (docs/design.md §10).
 
 #include "convex_hull.h"
 

@@ -1,4 +1,4 @@
-/// Effect planning: simulate only what a scene can show (DESIGN.md §8).
+/// Effect planning: simulate only what a scene can show (docs/design.md §8).
 
 #include "exitance/solver/plan.h"
 

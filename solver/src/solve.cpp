@@ -4,6 +4,7 @@
 #include "exitance/solver/enclosure.h"
 #include "exitance/solver/thermal.h"
 #include "exitance/solver/two_level.h"
+#include "exitance/base/check.h"
 #include "exitance/base/stopwatch.h"
 
 #include <algorithm>
@@ -512,6 +513,14 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
 
     // Gather: per-texel results into patches, grids and sensors.
     const auto t0 = std::chrono::steady_clock::now();
+    EXITANCE_CHECK(light.H.size() == m.texels.size() && light.virtual_H.size() == receivers.size(),
+                   "the visible band's results do not match the mesh and the receivers");
+    if constexpr (kExitanceExpensiveChecks) {
+        for (const double h : light.H) EXITANCE_EXPENSIVE_CHECK(std::isfinite(h), "a texel's irradiance is not finite");
+        for (const double h : light.virtual_H) {
+            EXITANCE_EXPENSIVE_CHECK(std::isfinite(h), "a grid point's or sensor's irradiance is not finite");
+        }
+    }
     s.texel_H = std::move(light.H);
     const std::vector<double>& virtual_H = light.virtual_H;
     const std::size_t nt = m.texels.size();

@@ -1,4 +1,4 @@
-/// Thermal band data and results (DESIGN.md §6).
+/// Thermal band data and results (docs/design.md §6).
 
 #include "exitance/solver/thermal.h"
 

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "exitance/solver/solve.h"
+#include "exitance/base/check.h"
 
 namespace exitance::solver {
 
@@ -80,6 +81,15 @@ ViewFactors view_factors(const mesh::SceneMesh& m, ShootingBackend& backend,
         // than a texel may own none and not shoot (mesh/ warns); the row is then that of the
         // triangles that do, which still sums to 1 in a closed scene.
         for (std::size_t j = 0; j < n; ++j) vf.F[i][j] = arrived[j].value() / shot.value();
+        if constexpr (kExitanceExpensiveChecks) {
+            // Nothing reflects: what arrives is at most what left, up to the discretisation
+            // (closed scenes read 1 +- 1e-3) and float rounding on gl.
+            for (std::size_t j = 0; j < n; ++j) {
+                EXITANCE_EXPENSIVE_CHECK(std::isfinite(vf.F[i][j]) && vf.F[i][j] >= -1e-6,
+                                         "a view factor is negative or not finite");
+            }
+            EXITANCE_EXPENSIVE_CHECK(vf.row_sum(i) <= 1.01, "a row of view factors sums above 1");
+        }
     }
     return vf;
 }

@@ -1,5 +1,5 @@
 // The `exitance` command line as users and scripts meet it: exit codes, error text naming
-// file:line:col, nothing written on bad input, and the output files of SPEC.md.
+// file:line:col, nothing written on bad input, and the output files of docs/format.md §7.
 
 #include <sys/wait.h>
 

@@ -1,4 +1,4 @@
-// `exitance fit` (DESIGN.md §7): known reflectances recovered from readings of a finer solve
+// `exitance fit` (docs/design.md §7): known reflectances recovered from readings of a finer solve
 // with noise, a robust loss against one bad reading, bounds held, a material no sensor sees
 // reported and not fitted, and the measurements file's errors.
 

@@ -42,7 +42,7 @@ TEST(Sweep, AgainstExpectTheErrorIsTheCheckedValuesRelativeError) {
     const Sweep sw = run_sweep(testing::case_path("validation/v3_area_source.toml"), o);
     ASSERT_EQ(sw.rows.size(), sweep_ladder(false).size());
     EXPECT_NE(sw.against.find("[[expect]]"), std::string::npos);
-    // The sensor below the panel's corner: E = M F(dA -> A) = 138.532 lx (VALIDATION V3).
+    // The sensor below the panel's corner: E = M F(dA -> A) = 138.532 lx (docs/validation.md V3).
     for (const report::SweepRow& r : sw.rows) {
         EXPECT_FALSE(r.reference);
         EXPECT_TRUE(r.converged) << r.setting;

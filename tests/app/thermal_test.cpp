@@ -1,4 +1,4 @@
-// The thermal band end to end: H1-H6 of VALIDATION.md on every backend (the cases in
+// The thermal band end to end: H1-H6 of docs/validation.md on every backend (the cases in
 // cases/thermal carry their own [[expect]] values; here the same quantities are checked against
 // closed forms computed in the test), open scenes with a warm environment, the ill-posed inputs,
 // emissivity near 0, and the view-factor export against its closed forms.
@@ -56,7 +56,7 @@ const solver::ThermalSurface& surface(const CaseRun& r, const std::string& name)
 
 double emissive(double T) { return kSigma * T * T * T * T; }
 
-TEST(ThermalClosedForms, ViewFactorFormulasMatchVALIDATION) {
+TEST(ThermalClosedForms, ViewFactorFormulasMatchTheirClosedForms) {
     EXPECT_NEAR(parallel_rectangles(1, 1, 1), 0.199825, 1e-6);
     EXPECT_NEAR(perpendicular_rectangles(1, 1, 1), 0.200044, 1e-6);
 }

@@ -1,4 +1,4 @@
-// The conformance suite: V1-V4 of VALIDATION.md end to end, through the same pipeline as
+// The conformance suite: V1-V5 of docs/validation.md end to end, through the same pipeline as
 // `exitance solve`, on every backend (cpu, and gl where an EGL context can be made), with
 // every grid point checked against its closed form. Then gl against cpu on the office.
 
@@ -110,7 +110,7 @@ TEST_P(Conformance, V3AreaSourceToAPoint) {
     // F = (1/2pi)[A/sqrt(1+A^2) atan(B/sqrt(1+A^2)) + B/sqrt(1+B^2) atan(A/sqrt(1+B^2))].
     const double exact = 1000.0 * 2.0 * (1.0 / std::sqrt(2.0)) * std::atan(1.0 / std::sqrt(2.0)) /
                          (2.0 * kPi);
-    EXPECT_NEAR(exact, 138.532, 1e-3);  // VALIDATION.md's value
+    EXPECT_NEAR(exact, 138.532, 1e-3);  // docs/validation.md V3's value
     // The panel's patches shoot the flux their texels hold from their own triangles; texel
     // ownership along patch edges shifts it by up to a texel: 0.2 % measured, 1 % the bar.
     EXPECT_NEAR(r.s.sensor_lux[0], exact, 0.01 * exact);

@@ -1,4 +1,4 @@
-// Form-factor kernels against the closed forms of VALIDATION.md (Howell's catalogue).
+// Form-factor kernels against the closed forms of docs/validation.md (Howell's catalogue).
 
 #include <cmath>
 #include <vector>

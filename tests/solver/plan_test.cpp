@@ -1,4 +1,4 @@
-// The effect planner (DESIGN.md §8): one test per decision, each override, and the check that
+// The effect planner (docs/design.md §8): one test per decision, each override, and the check that
 // skipping shadows in a convex room changes nothing.
 
 #include <chrono>
@@ -204,7 +204,7 @@ TEST(Plan, SkippingShadowsInAConvexRoomGivesTheSameAnswer) {
     const Solution a = timed(skipped, t_skip), b = timed(forced, t_on);
     std::printf("convex room: shadows skipped %.2f s, forced on %.2f s\n", t_skip, t_on);
     // Nothing occludes, so visibility is 1 for every pair either way: the same answer up to
-    // the rays' own misses at grazing corners (DESIGN §3's offset); 0.5 % is the bar.
+    // the rays' own misses at grazing corners (the ray offset of docs/design.md §3.4); 0.5 % is the bar.
     for (const char* name : {"room/floor", "room/ceiling", "room/x-", "room/y+"}) {
         const double sa = surface_mean_lux(m, a, name), sb = surface_mean_lux(m, b, name);
         EXPECT_NEAR(sa, sb, 0.005 * sb) << name;

@@ -1,5 +1,5 @@
 #pragma once
-/// Fitting material reflectances to measured illuminance (DESIGN.md §7). Geometry and
+/// Fitting material reflectances to measured illuminance (docs/design.md §7). Geometry and
 /// visibility do not change with reflectance, so the light transport between patches is
 /// computed once through the shooting backend and the fit iterates on it:
 ///   H = D + F B,  B = E + diag(rho) H,  sensors = D_s + G B.

@@ -1,5 +1,5 @@
 #pragma once
-/// The OpenGL 4.5 shooting backend (DESIGN.md §4): radiosity and unshot energy in float
+/// The OpenGL 4.5 shooting backend (docs/design.md §4.2): radiosity and unshot energy in float
 /// textures, visibility from ONE stereographic projection per shot into an item buffer, per-
 /// texel form factors in a compute pass, shooter selection by a GPU reduction.
 

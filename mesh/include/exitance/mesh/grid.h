@@ -1,5 +1,5 @@
 #pragma once
-/// Calculation grids (SPEC [[grid]]) and sensors as virtual receivers: points that receive
+/// Calculation grids (docs/format.md §6; keys in docs/case-file.md) and sensors as virtual receivers: points that receive
 /// light but neither reflect nor occlude.
 
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// The meshed scene: surfaces -> planar regions -> patches (shooters) -> texels (receivers).
-/// DESIGN.md §2. Plain structs of arrays; no CGAL or OpenMesh type appears here.
+/// docs/design.md §2. Plain structs of arrays; no CGAL or OpenMesh type appears here.
 
 #include <array>
 #include <cstdint>

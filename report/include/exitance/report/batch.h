@@ -1,5 +1,5 @@
 #pragma once
-/// batch.csv and batch.html (SPEC "batch"): one row per case of a batch run.
+/// batch.csv and batch.html (docs/format.md §14): one row per case of a batch run.
 
 #include <filesystem>
 #include <optional>
@@ -27,7 +27,7 @@ struct BatchRow {
     std::filesystem::path thumbnail;     ///< a PNG to show (its first view, else its first grid's map)
 };
 
-/// The batch.csv columns: SPEC's `case,status,exit_code,time_s,avg_lux,min_lux,u0`, then
+/// The batch.csv columns: the core columns of docs/format.md §14, `case,status,exit_code,time_s,avg_lux,min_lux,u0`, then
 /// `max_lux,grid,shots,balance_error,backend,out,file,message`.
 std::string batch_csv(const std::vector<BatchRow>& rows);
 

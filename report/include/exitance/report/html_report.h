@@ -1,5 +1,5 @@
 #pragma once
-/// report.html (SPEC "Output directory"): one self-contained page a lighting designer can
+/// report.html (docs/format.md §10): one self-contained page a lighting designer can
 /// hand over. Summary, effect plan, energy balance, a per-surface table, each grid's
 /// EN 12464-1 figures with its false-colour map, sensors, warnings and, for fit runs, the
 /// fitted reflectances and the residual table. Images are inlined as data: URIs; the page

@@ -1,5 +1,5 @@
 #pragma once
-/// Writers for the output directory (SPEC.md "Output directory") and the one-screen summary.
+/// Writers for the output directory (docs/format.md §7) and the one-screen summary.
 /// Every file is written under a temporary name and renamed, so no final name ever holds a
 /// half-written file.
 
@@ -18,7 +18,7 @@
 
 namespace exitance::report {
 
-/// Wall-clock seconds per stage (SPEC timing_s), plus the backend's stage totals.
+/// Wall-clock seconds per stage (docs/format.md §8, timing_s), plus the backend's stage totals.
 struct Timing {
     double load = 0.0, mesh = 0.0, direct = 0.0, solve = 0.0, gather = 0.0, report = 0.0,
            total = 0.0, projection = 0.0, form_factor = 0.0;

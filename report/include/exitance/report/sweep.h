@@ -1,5 +1,5 @@
 #pragma once
-/// Writers for `exitance sweep` (SPEC.md "sweep"): sweep.csv and sweep.svg, error against time.
+/// Writers for `exitance sweep` (docs/format.md §13): sweep.csv and sweep.svg, error against time.
 
 #include <filesystem>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-/// textures/<surface>.exr (SPEC.md "Output directory"): the radiosity texture of each planar
-/// region, one OpenEXR file per region, 32-bit float channels (never half: DESIGN.md §10).
+/// textures/<surface>.exr (docs/format.md §10): the radiosity texture of each planar
+/// region, one OpenEXR file per region, 32-bit float channels (never half: docs/design.md §10).
 ///
 /// Channels: Y, the exitance B = E + rho H (lm/m^2, luminous); E, the illuminance H (lx); A,
 /// the texel's covered fraction of its cell (1 inside the region, in (0, 1) where the region's

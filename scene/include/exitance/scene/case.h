@@ -1,5 +1,5 @@
 #pragma once
-/// The case file (SPEC.md "Case file") as plain structs. Every entity keeps the SourceLoc of the
+/// The case file (docs/format.md §6; keys in docs/case-file.md) as plain structs. Every entity keeps the SourceLoc of the
 /// TOML table or key it came from so later checks (meshing, solving) can point at the line.
 
 #include <cstdint>
@@ -88,7 +88,7 @@ struct Environment {
     SourceLoc loc;
 };
 
-/// Luminous weights of the R, G, B channels (SPEC: Y = 0.2126 R + 0.7152 G + 0.0722 B).
+/// Luminous weights of the R, G, B channels (docs/format.md §1: Y = 0.2126 R + 0.7152 G + 0.0722 B).
 inline constexpr double kLuminousWeights[3] = {0.2126, 0.7152, 0.0722};
 
 /// Luminous Y of an [r, g, b] triple.

@@ -1,5 +1,5 @@
 #pragma once
-/// The interface every shooting backend implements (DESIGN.md §3): the CPU reference here in
+/// The interface every shooting backend implements (docs/design.md §3.8): the CPU reference here in
 /// solver/, the OpenGL one in gpu/. The progressive loop (solve.h) drives it.
 
 #include <memory>
@@ -17,13 +17,13 @@
 
 namespace exitance::solver {
 
-/// One band's element data (DESIGN.md §1): per texel reflectance and self-emission.
+/// One band's element data (docs/design.md §1): per texel reflectance and self-emission.
 struct Band {
     /// Reflectance per texel: [0, 1) for light; 1 - emissivity, or 1 for a surface with a
     /// given heat flux, in the thermal band.
     std::vector<double> rho;
     /// E per texel (lm/m^2 or W/m^2). The thermal band is solved relative to the environment
-    /// (DESIGN.md §6), so a surface colder than it, or one with a negative given flux, emits
+    /// (docs/design.md §6), so a surface colder than it, or one with a negative given flux, emits
     /// less than nothing: backends shoot signed flux.
     std::vector<double> emission;
 };
@@ -97,7 +97,7 @@ public:
     virtual std::pair<int, double> select_shooter() = 0;
     /// Shoots the patch's unshot flux plus `overshoot_lm` (signed), and leaves -overshoot_lm
     /// as its unshot, spread evenly over its texels: light it has sent ahead of receiving it
-    /// (overshooting, DESIGN.md §3; docs/decisions/0008). 0 is plain progressive shooting.
+    /// (overshooting, docs/design.md §3.6; docs/decisions/0008). 0 is plain progressive shooting.
     virtual ShotTally shoot_patch(int patch, double overshoot_lm = 0.0) = 0;
     /// Total unshot flux (lm), signed: what the energy balance counts.
     [[nodiscard]] virtual double unshot_lm() = 0;

@@ -1,6 +1,6 @@
 #pragma once
 /// Whether radiation can leave a scene: the thermal band is ill-posed in a closed enclosure
-/// with no fixed temperature (DESIGN.md §6), and a thermal engineer reads view-factor row
+/// with no fixed temperature (docs/design.md §6), and a thermal engineer reads view-factor row
 /// sums against 1 only where the scene is closed.
 
 #include "exitance/mesh/scene_mesh.h"

@@ -1,5 +1,5 @@
 #pragma once
-/// The effect planner (DESIGN.md §8): which effects a scene needs, each with a reason.
+/// The effect planner (docs/design.md §8): which effects a scene needs, each with a reason.
 
 #include <array>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// Progressive-refinement shooting (Cohen, Chen, Wallace & Greenberg, SIGGRAPH 1988) over any
-/// ShootingBackend, with the energy accounting of SPEC.md.
+/// ShootingBackend, with the energy ledger of docs/design.md §3.5.
 
 #include <functional>
 #include <string>
@@ -40,7 +40,7 @@ struct GridResult {
     double avg_lux = 0.0, min_lux = 0.0, max_lux = 0.0, u0 = 0.0;
 };
 
-/// How a surface takes part in the thermal band (DESIGN.md §6).
+/// How a surface takes part in the thermal band (docs/design.md §6).
 enum class ThermalCondition {
     temperature,  ///< temperature_K given: emits eps sigma T^4, reflects 1 - eps
     heat_flux,    ///< heat_flux_W_m2 given: emits q, reflects everything it receives
@@ -125,7 +125,7 @@ struct Solution {
     ThermalSolution thermal;            ///< thermal.on: the thermal band ran
 };
 
-/// Solution-driven patch refinement (DESIGN.md §5).
+/// Solution-driven patch refinement (docs/design.md §5).
 struct RefineOptions {
     bool enabled = false;
     double cv = 0.15;          ///< split a patch whose illuminance CV over its texels exceeds this

@@ -1,5 +1,5 @@
 #pragma once
-/// The thermal band as data (DESIGN.md §1, §6): boundary conditions become E and rho per
+/// The thermal band as data (docs/design.md §1, §6): boundary conditions become E and rho per
 /// texel, and the shooting loop's irradiance becomes temperatures and net heat.
 
 #include <vector>

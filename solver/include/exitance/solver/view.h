@@ -1,5 +1,5 @@
 #pragma once
-/// Views of the lit scene, drawn from the radiosity textures themselves (SPEC `views/`): the
+/// Views of the lit scene, drawn from the radiosity textures themselves (docs/format.md §10, `views/`): the
 /// solution does not depend on where one looks, so a view only looks up each visible point's
 /// exitance B in its region's chart and shows the luminance of a diffuse surface, L = B / pi
 /// (cd/m^2). Here: the camera, the chart images both renderers sample, and the CPU renderer
