@@ -11,8 +11,8 @@ namespace {
 
 TEST(Check, ABrokenInvariantThrowsWithTheFileLineAndWhatBroke) {
     EXPECT_NO_THROW(EXITANCE_CHECK(1 + 1 == 2, "arithmetic"));
+    const int line = __LINE__ + 2;
     try {
-        const int line = __LINE__ + 1;
         EXITANCE_CHECK(1 + 1 == 3, "one and one make two");
         FAIL() << "no throw";
     } catch (const InternalError& e) {

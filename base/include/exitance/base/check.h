@@ -34,7 +34,12 @@ inline constexpr bool kExitanceExpensiveChecks = true;
 #define EXITANCE_EXPENSIVE_CHECK(condition, what) EXITANCE_CHECK(condition, what)
 #else
 inline constexpr bool kExitanceExpensiveChecks = false;
+/// Type-checked (so what it names counts as used) but never evaluated.
 #define EXITANCE_EXPENSIVE_CHECK(condition, what) \
     do {                                          \
+        if (false) {                              \
+            static_cast<void>(condition);         \
+            static_cast<void>(what);              \
+        }                                         \
     } while (0)
 #endif
