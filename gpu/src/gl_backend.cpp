@@ -16,6 +16,7 @@
 #include <glm/geometric.hpp>
 
 #include "egl_context.h"
+#include "exitance/base/check.h"
 #include "exitance/gpu/gl_backend.h"
 #include "exitance/solver/exchange.h"
 #include "exitance/solver/form_factor.h"
@@ -130,9 +131,8 @@ public:
             // The id this region's texels find in the item buffer: only one side of a
             // two-sided surface is drawn (mesh/ puts the front right before the back).
             const int drawn = r.back ? ch.region - 1 : ch.region;
-            if (r.back && m.regions[static_cast<std::size_t>(drawn)].name != r.name) {
-                throw GlError("internal: a back region does not follow its front region");
-            }
+            EXITANCE_CHECK(!r.back || m.regions[static_cast<std::size_t>(drawn)].name == r.name,
+                           fmt::format("back region {} ('{}') does not follow its front region", ch.region, r.name));
             g.region_back = static_cast<std::uint32_t>(ch.region) | (drawn != ch.region ? kBit31 : 0u);
         }
         pack_charts(m, charts);
@@ -221,7 +221,8 @@ public:
 
     std::pair<int, double> select_shooter() override {
         if (last_.max_index == 0xFFFFFFFFu || last_.max_flux == 0.0f) return {-1, 0.0};
-        if (last_.max_index >= patches_) throw GlError("internal: the reduction chose no patch");
+        EXITANCE_CHECK(last_.max_index < patches_,
+                       fmt::format("the reduction chose patch {} of {}", last_.max_index, patches_));
         return {static_cast<int>(last_.max_index), double(last_.max_flux)};
     }
 
@@ -295,18 +296,19 @@ private:
         std::size_t next = 0;
         for (std::size_t p = 0; p < patches_; ++p) {
             const mesh::Patch& pa = m.patches[p];
-            if (std::size_t(pa.first_texel) != next) {
-                throw GlError("internal: patches do not hold consecutive texel ranges");
-            }
+            EXITANCE_CHECK(std::size_t(pa.first_texel) == next,
+                           fmt::format("patch {} starts at texel {}, not at {}: patches do not hold "
+                                       "consecutive texel ranges",
+                                       p, pa.first_texel, next));
             next += std::size_t(pa.texel_count);
             ranges[2 * p] = static_cast<std::uint32_t>(pa.first_texel);
             ranges[2 * p + 1] = static_cast<std::uint32_t>(pa.texel_count);
             const int chart = m.regions[static_cast<std::size_t>(pa.region)].chart;
             double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
             for (std::size_t t = std::size_t(pa.first_texel); t < next; ++t) {
-                if (m.texels.region[t] != pa.region) {
-                    throw GlError("internal: a texel lies outside its patch's region");  // patch_sums.comp
-                }
+                EXITANCE_CHECK(m.texels.region[t] == pa.region,  // patch_sums.comp takes one region per patch
+                               fmt::format("texel {} lies in region {}, outside its patch {}'s region {}", t,
+                                           m.texels.region[t], p, pa.region));
                 double u = 0.0, v = 0.0;  // the centroid in chart cell units
                 solver::chart_coords(m, pa.region, m.texels.position[t], u, v);
                 u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
@@ -319,7 +321,7 @@ private:
                                      ch.origin + u0 * ch.du + v1 * ch.dv, ch.origin + u1 * ch.du + v1 * ch.dv};
             }
         }
-        if (next != texels_) throw GlError("internal: the patches do not hold every texel");
+        EXITANCE_CHECK(next == texels_, fmt::format("the patches hold {} texels of {}", next, texels_));
         texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
         texels_tbo_ = buffer_texture(texels_buf_, GL_RGBA32UI, texels.size());
         ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
