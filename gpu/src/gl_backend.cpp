@@ -22,6 +22,7 @@
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/view.h"
 #include "exitance_shaders.h"
+#include "gl_objects.h"
 #include "gl_util.h"
 #include "texel_runs.h"
 
@@ -33,10 +34,6 @@ using glm::vec3;
 
 constexpr int kLocalSize = 64;
 constexpr std::size_t kRuns = 64;  ///< most runs of texels (one dispatch each) a patch shot makes
-
-GLuint compute_program(const std::string& name, const char* body, const std::string& defines = "") {
-    return link(name, {compile(GL_COMPUTE_SHADER, name, defines, body)});
-}
 
 /// Dispatches enough 64-wide groups for `count` invocations, in two dimensions (more than
 /// 65535 groups in one does nothing on llvmpipe).
@@ -93,7 +90,6 @@ struct GpuResult {
 class GlBackend final : public solver::ShootingBackend {
 public:
     explicit GlBackend(const GlOptions& options) : options_(options) { build_programs(); }
-    ~GlBackend() override { release(); }
     GlBackend(const GlBackend&) = delete;
     GlBackend& operator=(const GlBackend&) = delete;
 
@@ -102,7 +98,6 @@ public:
 
     void upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& receivers,
                 const solver::Band& band, const solver::BackendOptions& options) override {
-        release_scene();
         m_ = &m;
         opt_ = options;
         texels_ = m.texels.size();
@@ -149,6 +144,7 @@ public:
                 virtuals[8 * k + 4 + q] = float(receivers.normal[k][q]);
             }
         }
+        // Each assignment frees the previous scene's object.
         charts_buf_ = buffer(charts.data(), charts.size() * sizeof(GpuChart));
         flux_buf_ = buffer(nullptr, std::max<std::size_t>(texels_, 1) * sizeof(float));
         virtual_H_buf_ = buffer(nullptr, std::max<std::size_t>(virtuals_, 1) * sizeof(float));
@@ -187,9 +183,6 @@ public:
     void repatch(const mesh::SceneMesh& m, const solver::Band& /*band: per chart, unchanged*/,
                  const std::vector<std::int32_t>& /*old_of: the atlases need no permutation*/) override {
         m_ = &m;
-        const GLuint buffers[] = {texels_buf_, ranges_buf_, sums_buf_};
-        glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
-        glDeleteTextures(1, &texels_tbo_);
         upload_patches(m);
         reduce();
         check_gl("repatch");
@@ -211,10 +204,10 @@ public:
             set_shooter_uniforms(q, eye, t, b, n, nullptr, 0.0f);
             set_source_uniforms(q, src);
         };
-        glUseProgram(receive_point_);
-        set(receive_point_);
+        glUseProgram(receive_point_.get());
+        set(receive_point_.get());
         runs_.assign(1, {0, texels_, false, false});
-        run_receivers(receive_point_, receive_point_, virtual_point_, set);
+        run_receivers(receive_point_.get(), receive_point_.get(), virtual_point_.get(), set);
         mark(2);
         return finish_shot(src.flux_lm);
     }
@@ -240,7 +233,7 @@ public:
         if (opt_.shadows) project(0, eye, t, b, n);  // no occluder: no item buffer
         mark(1);
         const float dB = float(phi / s.shape_area_m2);
-        for (const GLuint p : {receive_front_, receive_patch_}) {
+        for (const GLuint p : {receive_front_.get(), receive_patch_.get()}) {
             glUseProgram(p);
             set_shooter_uniforms(p, eye, t, b, n, &s, dB);
             glUniform1ui(glGetUniformLocation(p, "u_shooter_first"), static_cast<GLuint>(s.first_texel));
@@ -248,7 +241,7 @@ public:
             glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
         }
         set_receiving_runs(patch);
-        run_receivers(receive_patch_, receive_front_, virtual_patch_,
+        run_receivers(receive_patch_.get(), receive_front_.get(), virtual_patch_.get(),
                       [&](GLuint q) { set_shooter_uniforms(q, eye, t, b, n, &s, dB); });
         mark(2);
         return finish_shot(phi);
@@ -259,7 +252,7 @@ public:
 
     void read_patch_unshot(std::vector<double>& flux) override {
         std::vector<float> s(4 * std::max<std::size_t>(patches_, 1));
-        glGetNamedBufferSubData(sums_buf_, 0, static_cast<GLsizeiptr>(s.size() * sizeof(float)), s.data());
+        glGetNamedBufferSubData(sums_buf_.get(), 0, static_cast<GLsizeiptr>(s.size() * sizeof(float)), s.data());
         flux.resize(patches_);
         for (std::size_t p = 0; p < patches_; ++p) flux[p] = double(s[4 * p]);
         check_gl("read_patch_unshot");
@@ -267,12 +260,12 @@ public:
 
     void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
         std::vector<float> h(std::size_t(atlas_w_) * std::size_t(atlas_h_));
-        glGetTextureImage(atlas_tex_, 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(h.size() * sizeof(float)),
+        glGetTextureImage(atlas_tex_.get(), 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(h.size() * sizeof(float)),
                           h.data());
         texel_H.resize(texels_);
         for (std::size_t t = 0; t < texels_; ++t) texel_H[t] = double(h[atlas_index(t)]);
         std::vector<float> v(std::max<std::size_t>(virtuals_, 1));
-        glGetNamedBufferSubData(virtual_H_buf_, 0, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
+        glGetNamedBufferSubData(virtual_H_buf_.get(), 0, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
                                 v.data());
         virtual_H.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(virtuals_));
         check_gl("read_irradiance");
@@ -322,6 +315,7 @@ private:
             }
         }
         EXITANCE_CHECK(next == texels_, fmt::format("the patches hold {} texels of {}", next, texels_));
+        // Each assignment frees the previous patching's object.
         texels_buf_ = buffer(texels.data(), texels.size() * sizeof(GpuTexel));
         texels_tbo_ = buffer_texture(texels_buf_, GL_RGBA32UI, texels.size());
         ranges_buf_ = buffer(ranges.data(), ranges.size() * sizeof(std::uint32_t));
@@ -372,7 +366,7 @@ private:
         }
         close_narrowest_gaps(runs_, kRuns);
         const float zero = 0.0f;
-        glClearNamedBufferData(flux_buf_, GL_R32F, GL_RED, GL_FLOAT, &zero);
+        glClearNamedBufferData(flux_buf_.get(), GL_R32F, GL_RED, GL_FLOAT, &zero);
     }
 
     /// The occluder triangles, non-indexed, with their region id per vertex.
@@ -388,17 +382,18 @@ private:
             }
         }
         occluder_vertices_ = static_cast<GLsizei>(ids.size());
-        glCreateVertexArrays(1, &vao_);
+        vao_ = create_vertex_array();
         vbo_ = buffer(verts.data(), verts.size() * sizeof(float));
         ids_vbo_ = buffer(ids.data(), ids.size() * sizeof(std::uint32_t));
-        glVertexArrayVertexBuffer(vao_, 0, vbo_, 0, 3 * sizeof(float));
-        glVertexArrayAttribFormat(vao_, 0, 3, GL_FLOAT, GL_FALSE, 0);
-        glVertexArrayAttribBinding(vao_, 0, 0);
-        glEnableVertexArrayAttrib(vao_, 0);
-        glVertexArrayVertexBuffer(vao_, 1, ids_vbo_, 0, sizeof(std::uint32_t));
-        glVertexArrayAttribIFormat(vao_, 1, 1, GL_UNSIGNED_INT, 0);
-        glVertexArrayAttribBinding(vao_, 1, 1);
-        glEnableVertexArrayAttrib(vao_, 1);
+        const GLuint vao = vao_.get();
+        glVertexArrayVertexBuffer(vao, 0, vbo_.get(), 0, 3 * sizeof(float));
+        glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribBinding(vao, 0, 0);
+        glEnableVertexArrayAttrib(vao, 0);
+        glVertexArrayVertexBuffer(vao, 1, ids_vbo_.get(), 0, sizeof(std::uint32_t));
+        glVertexArrayAttribIFormat(vao, 1, 1, GL_UNSIGNED_INT, 0);
+        glVertexArrayAttribBinding(vao, 1, 1);
+        glEnableVertexArrayAttrib(vao, 1);
     }
 
     /// Shelf packing: charts sorted by height, placed left to right in rows of the page
@@ -445,18 +440,17 @@ private:
         return std::size_t(y + m.texels.j[t]) * std::size_t(atlas_w_) + std::size_t(x + m.texels.i[t]);
     }
 
-    static GLuint buffer(const void* data, std::size_t bytes) {
-        GLuint b = 0;
-        glCreateBuffers(1, &b);
-        glNamedBufferStorage(b, static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr,
+    static GlBuffer buffer(const void* data, std::size_t bytes) {
+        GlBuffer b = create_buffer();
+        glNamedBufferStorage(b.get(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr,
                              GL_DYNAMIC_STORAGE_BIT);
-        if (data && bytes > 0) glNamedBufferSubData(b, 0, static_cast<GLsizeiptr>(bytes), data);
+        if (data && bytes > 0) glNamedBufferSubData(b.get(), 0, static_cast<GLsizeiptr>(bytes), data);
         return b;
     }
 
     /// A buffer texture over `b` (its `texels` elements of `format`): the receiving passes read
     /// their tables with texelFetch (common.glsl, TABLES).
-    static GLuint buffer_texture(GLuint b, GLenum format, std::size_t texels) {
+    static GlTexture buffer_texture(const GlBuffer& b, GLenum format, std::size_t texels) {
         GLint max_texels = 0;
         glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texels);
         if (texels > static_cast<std::size_t>(max_texels)) {
@@ -464,39 +458,39 @@ private:
                                       "of {}; raise texel_size_m or use --backend cpu",
                                       texels, max_texels));
         }
-        GLuint t = 0;
-        glCreateTextures(GL_TEXTURE_BUFFER, 1, &t);
-        glTextureBuffer(t, format, b);
+        GlTexture t = create_texture(GL_TEXTURE_BUFFER);
+        glTextureBuffer(t.get(), format, b.get());
         return t;
     }
 
-    static void zero_buffer(GLuint b) {
+    static void zero_buffer(const GlBuffer& b) {
         const std::uint32_t zero = 0;
-        glClearNamedBufferData(b, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glClearNamedBufferData(b.get(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
     }
 
-    static GLuint rg_float_texture(int w, int h, const float* data) {
-        GLuint t = 0;
-        glCreateTextures(GL_TEXTURE_2D, 1, &t);
-        glTextureStorage2D(t, 1, GL_RG32F, w, h);
-        glTextureSubImage2D(t, 0, 0, 0, w, h, GL_RG, GL_FLOAT, data);
+    static GlTexture rg_float_texture(int w, int h, const float* data) {
+        GlTexture t = create_texture(GL_TEXTURE_2D);
+        glTextureStorage2D(t.get(), 1, GL_RG32F, w, h);
+        glTextureSubImage2D(t.get(), 0, 0, 0, w, h, GL_RG, GL_FLOAT, data);
         return t;
     }
 
+    /// Item buffer k: region ids and depth, and the framebuffer that draws into them.
     void make_item_buffer(int k) {
         const int res = options_.item_buffer_size;
-        glCreateTextures(GL_TEXTURE_2D, 1, &item_[k]);
-        glTextureStorage2D(item_[k], 1, GL_R32UI, res, res);
+        const auto i = static_cast<std::size_t>(k);
+        item_[i] = create_texture(GL_TEXTURE_2D);
+        glTextureStorage2D(item_[i].get(), 1, GL_R32UI, res, res);
         // An integer texture with the default (linear) filters is incomplete, and the spec
         // has a fetch from it read 0 (llvmpipe reads the texels anyway; a GPU need not).
-        glTextureParameteri(item_[k], GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTextureParameteri(item_[k], GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        glCreateTextures(GL_TEXTURE_2D, 1, &depth_[k]);
-        glTextureStorage2D(depth_[k], 1, GL_DEPTH_COMPONENT32F, res, res);
-        glCreateFramebuffers(1, &fbo_[k]);
-        glNamedFramebufferTexture(fbo_[k], GL_COLOR_ATTACHMENT0, item_[k], 0);
-        glNamedFramebufferTexture(fbo_[k], GL_DEPTH_ATTACHMENT, depth_[k], 0);
-        if (glCheckNamedFramebufferStatus(fbo_[k], GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        glTextureParameteri(item_[i].get(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(item_[i].get(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        depth_[i] = create_texture(GL_TEXTURE_2D);
+        glTextureStorage2D(depth_[i].get(), 1, GL_DEPTH_COMPONENT32F, res, res);
+        fbo_[i] = create_framebuffer();
+        glNamedFramebufferTexture(fbo_[i].get(), GL_COLOR_ATTACHMENT0, item_[i].get(), 0);
+        glNamedFramebufferTexture(fbo_[i].get(), GL_DEPTH_ATTACHMENT, depth_[i].get(), 0);
+        if (glCheckNamedFramebufferStatus(fbo_[i].get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
             throw GlError("item-buffer framebuffer is incomplete");
         }
     }
@@ -520,7 +514,7 @@ private:
                                          tables + virtuals + point);
         patch_sums_ = compute_program("patch_sums.comp", shaders::patch_sums_comp, tables);
         reduce_ = compute_program("reduce.comp", shaders::reduce_comp);
-        glGenQueries(3, queries_);
+        for (GlQuery& q : queries_) q = gen_query();
     }
 
     void begin_shot() {
@@ -528,12 +522,12 @@ private:
         mark(0);
     }
 
-    void mark(int k) { glQueryCounter(queries_[k], GL_TIMESTAMP); }
+    void mark(int k) { glQueryCounter(queries_[static_cast<std::size_t>(k)].get(), GL_TIMESTAMP); }
 
     /// Renders the scene stereographically from `eye` into item buffer k.
     void project(int k, const vec3& eye, const vec3& t, const vec3& b, const vec3& n) {
         const int res = options_.item_buffer_size;
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo_[k]);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo_[static_cast<std::size_t>(k)].get());
         glViewport(0, 0, res, res);
         const GLuint zero[4] = {0, 0, 0, 0};
         glClearBufferuiv(GL_COLOR, 0, zero);
@@ -543,15 +537,16 @@ private:
         glDepthFunc(GL_LESS);
         glDisable(GL_CULL_FACE);  // occluders block from both sides
         glEnable(GL_CLIP_DISTANCE0);
-        glUseProgram(project_);
-        glUniform3fv(glGetUniformLocation(project_, "u_eye"), 1, &eye.x);
-        glUniform3fv(glGetUniformLocation(project_, "u_t"), 1, &t.x);
-        glUniform3fv(glGetUniformLocation(project_, "u_b"), 1, &b.x);
-        glUniform3fv(glGetUniformLocation(project_, "u_n"), 1, &n.x);
-        glUniform1f(glGetUniformLocation(project_, "u_inv_diameter"), float(1.0 / diameter_));
-        glUniform1f(glGetUniformLocation(project_, "u_max_angle"), float(std::sqrt(8.0 / res)));
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, seen_buf_);
-        glBindVertexArray(vao_);
+        const GLuint p = project_.get();
+        glUseProgram(p);
+        glUniform3fv(glGetUniformLocation(p, "u_eye"), 1, &eye.x);
+        glUniform3fv(glGetUniformLocation(p, "u_t"), 1, &t.x);
+        glUniform3fv(glGetUniformLocation(p, "u_b"), 1, &b.x);
+        glUniform3fv(glGetUniformLocation(p, "u_n"), 1, &n.x);
+        glUniform1f(glGetUniformLocation(p, "u_inv_diameter"), float(1.0 / diameter_));
+        glUniform1f(glGetUniformLocation(p, "u_max_angle"), float(std::sqrt(8.0 / res)));
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, seen_buf_.get());
+        glBindVertexArray(vao_.get());
         glPatchParameteri(GL_PATCH_VERTICES, 3);
         glDrawArrays(GL_PATCHES, 0, occluder_vertices_);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -580,7 +575,6 @@ private:
             for (double g : ph.gamma_deg) t.push_back(float(g));
             for (double v : ph.cd) t.push_back(float(v));
         }
-        if (table_buf_) glDeleteBuffers(1, &table_buf_);
         table_buf_ = buffer(t.data(), t.size() * sizeof(float));
     }
 
@@ -646,37 +640,37 @@ private:
 
     /// What the receiving and summing passes read and write (the projection binds its own).
     void bind_common() {
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, flux_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, ranges_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, virtual_H_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, virtuals_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, sums_buf_);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, result_buf_);
-        if (table_buf_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, table_buf_);
-        glBindImageTexture(0, atlas_tex_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_RG32F);
-        glBindTextureUnit(2, item_[0]);
-        glBindTextureUnit(3, depth_[0]);
-        glBindTextureUnit(4, item_[1]);
-        glBindTextureUnit(5, depth_[1]);
-        glBindTextureUnit(6, texels_tbo_);
-        glBindTextureUnit(7, charts_tbo_);
-        glBindTextureUnit(8, seen_tbo_);
-        glBindTextureUnit(9, exchange_tbo_);
-        glBindTextureUnit(10, flux_tbo_);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, flux_buf_.get());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, ranges_buf_.get());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, virtual_H_buf_.get());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, virtuals_buf_.get());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, sums_buf_.get());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, result_buf_.get());
+        if (table_buf_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, table_buf_.get());
+        glBindImageTexture(0, atlas_tex_.get(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RG32F);
+        glBindTextureUnit(2, item_[0].get());
+        glBindTextureUnit(3, depth_[0].get());
+        glBindTextureUnit(4, item_[1].get());
+        glBindTextureUnit(5, depth_[1].get());
+        glBindTextureUnit(6, texels_tbo_.get());
+        glBindTextureUnit(7, charts_tbo_.get());
+        glBindTextureUnit(8, seen_tbo_.get());
+        glBindTextureUnit(9, exchange_tbo_.get());
+        glBindTextureUnit(10, flux_tbo_.get());
     }
 
     /// Per-patch sums and the reduction; reads the 32-byte result back.
     void reduce() {
         bind_common();
-        glUseProgram(patch_sums_);
-        glUniform1ui(glGetUniformLocation(patch_sums_, "u_patches"), static_cast<GLuint>(patches_));
+        glUseProgram(patch_sums_.get());
+        glUniform1ui(glGetUniformLocation(patch_sums_.get(), "u_patches"), static_cast<GLuint>(patches_));
         dispatch(patches_);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        glUseProgram(reduce_);
-        glUniform1ui(glGetUniformLocation(reduce_, "u_patches"), static_cast<GLuint>(patches_));
+        glUseProgram(reduce_.get());
+        glUniform1ui(glGetUniformLocation(reduce_.get(), "u_patches"), static_cast<GLuint>(patches_));
         glDispatchCompute(1, 1, 1);
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-        glGetNamedBufferSubData(result_buf_, 0, sizeof(GpuResult), &last_);
+        glGetNamedBufferSubData(result_buf_.get(), 0, sizeof(GpuResult), &last_);
     }
 
     /// Reduces the shot (every texel's flux was written by the receiving pass) and adds its
@@ -684,7 +678,7 @@ private:
     solver::ShotTally finish_shot(double shot_lm) {
         reduce();
         GLuint64 t[3] = {0, 0, 0};
-        for (int k = 0; k < 3; ++k) glGetQueryObjectui64v(queries_[k], GL_QUERY_RESULT, &t[k]);
+        for (std::size_t k = 0; k < 3; ++k) glGetQueryObjectui64v(queries_[k].get(), GL_QUERY_RESULT, &t[k]);
         times_.projection += double(t[1] - t[0]) * 1e-9;
         times_.form_factor += double(t[2] - t[1]) * 1e-9;
         solver::ShotTally tally;
@@ -699,41 +693,9 @@ private:
     /// the one the last reduction chose).
     double patch_flux(int patch) {
         float s[4];
-        glGetNamedBufferSubData(sums_buf_, static_cast<GLintptr>(patch) * 4 * sizeof(float),
+        glGetNamedBufferSubData(sums_buf_.get(), static_cast<GLintptr>(patch) * 4 * sizeof(float),
                                 4 * sizeof(float), s);
         return double(s[0]);
-    }
-
-    static void check_gl(const char* where) {
-        const GLenum e = glGetError();
-        if (e != GL_NO_ERROR) throw GlError(fmt::format("OpenGL error 0x{:x} in {}", e, where));
-    }
-
-    void release_scene() {
-        const GLuint buffers[] = {texels_buf_, charts_buf_, flux_buf_, ranges_buf_, virtual_H_buf_,
-                                  virtuals_buf_, seen_buf_, sums_buf_, result_buf_, vbo_, ids_vbo_,
-                                  table_buf_, exchange_buf_};
-        glDeleteBuffers(static_cast<GLsizei>(std::size(buffers)), buffers);
-        texels_buf_ = charts_buf_ = flux_buf_ = ranges_buf_ = virtual_H_buf_ = virtuals_buf_ =
-            seen_buf_ = sums_buf_ = result_buf_ = vbo_ = ids_vbo_ = table_buf_ = exchange_buf_ = 0;
-        const GLuint textures[] = {atlas_tex_,  item_[0],  item_[1],      depth_[0], depth_[1],
-                                   texels_tbo_, charts_tbo_, seen_tbo_, exchange_tbo_, flux_tbo_};
-        glDeleteTextures(static_cast<GLsizei>(std::size(textures)), textures);
-        atlas_tex_ = item_[0] = item_[1] = depth_[0] = depth_[1] = 0;
-        texels_tbo_ = charts_tbo_ = seen_tbo_ = exchange_tbo_ = flux_tbo_ = 0;
-        glDeleteFramebuffers(2, fbo_);
-        fbo_[0] = fbo_[1] = 0;
-        if (vao_) glDeleteVertexArrays(1, &vao_);
-        vao_ = 0;
-    }
-
-    void release() {
-        release_scene();
-        for (GLuint p : {project_, receive_patch_, receive_front_, receive_point_, virtual_patch_, virtual_point_,
-                         patch_sums_, reduce_}) {
-            glDeleteProgram(p);
-        }
-        glDeleteQueries(3, queries_);
     }
 
     GlOptions options_;
@@ -745,25 +707,33 @@ private:
     double plane_tolerance_ = 0.0;  ///< upload()
     int atlas_w_ = 1, atlas_h_ = 1;
     std::vector<std::pair<int, int>> chart_corner_;
-    GLuint project_ = 0, receive_patch_ = 0, receive_front_ = 0, receive_point_ = 0, virtual_patch_ = 0,
-           virtual_point_ = 0, patch_sums_ = 0, reduce_ = 0;
-    GLuint texels_buf_ = 0, charts_buf_ = 0, flux_buf_ = 0, ranges_buf_ = 0, virtual_H_buf_ = 0,
-           virtuals_buf_ = 0, seen_buf_ = 0, sums_buf_ = 0, result_buf_ = 0, vbo_ = 0, ids_vbo_ = 0,
-           table_buf_ = 0, exchange_buf_ = 0;
     std::shared_ptr<const solver::ExchangeTable> exchange_;
-    GLuint atlas_tex_ = 0, item_[2] = {0, 0}, depth_[2] = {0, 0}, fbo_[2] = {0, 0};
-    GLuint texels_tbo_ = 0, charts_tbo_ = 0, seen_tbo_ = 0, exchange_tbo_ = 0,  // views of the buffers
-           flux_tbo_ = 0;
     std::vector<std::array<dvec3, 4>> patch_corners_;          ///< upload_patches()
     std::vector<TexelRun> runs_;                                ///< set_receiving_runs()
-    GLuint vao_ = 0;
     GLsizei occluder_vertices_ = 0;
-    GLuint queries_[3] = {0, 0, 0};
     GpuResult last_{};
     solver::StageTimes times_;
+
+    // The GL objects, freed with the backend (its owner keeps the context current till then).
+    // Built once:
+    GlProgram project_, receive_patch_, receive_front_, receive_point_, virtual_patch_, virtual_point_,
+        patch_sums_, reduce_;
+    std::array<GlQuery, 3> queries_;
+    // Per scene (upload()); the buffer textures, views of the buffers, follow them:
+    GlBuffer charts_buf_, flux_buf_, virtual_H_buf_, virtuals_buf_, seen_buf_, result_buf_, vbo_, ids_vbo_,
+        table_buf_, exchange_buf_;
+    GlTexture charts_tbo_, seen_tbo_, exchange_tbo_, flux_tbo_;
+    GlTexture atlas_tex_;
+    std::array<GlTexture, 2> item_, depth_;
+    std::array<GlFramebuffer, 2> fbo_;
+    GlVertexArray vao_;
+    // Per patching (upload_patches()):
+    GlBuffer texels_buf_, ranges_buf_, sums_buf_;
+    GlTexture texels_tbo_;
 };
 
-/// The backend owns its context: EGL first, then the GL objects.
+/// The backend owns its context: made before the GL objects and destroyed after them (backend_
+/// goes first, while the context is still current).
 class OwningGlBackend final : public solver::ShootingBackend {
 public:
     explicit OwningGlBackend(const GlOptions& options)
@@ -815,8 +785,8 @@ std::unique_ptr<solver::ShootingBackend> make_gl_backend(const GlOptions& option
 }
 
 std::vector<glm::vec4> evaluate_kernels(const std::vector<KernelProbe>& probes) {
-    EglContext ctx;
-    const GLuint program = compute_program("kernel_probe.comp", shaders::kernel_probe_comp);
+    EglContext ctx;  // declared first: the GL objects below go before it
+    const GlProgram program = compute_program("kernel_probe.comp", shaders::kernel_probe_comp);
     std::vector<float> in(20 * std::max<std::size_t>(probes.size(), 1), 0.0f);
     for (std::size_t k = 0; k < probes.size(); ++k) {
         const KernelProbe& p = probes[k];
@@ -824,21 +794,18 @@ std::vector<glm::vec4> evaluate_kernels(const std::vector<KernelProbe>& probes) 
         for (int q = 0; q < 5; ++q) std::memcpy(&in[20 * k + 4 * q], &v[q].x, 3 * sizeof(float));
         in[20 * k + 19] = p.near_factor;
     }
-    GLuint bufs[2];
-    glCreateBuffers(2, bufs);
-    glNamedBufferStorage(bufs[0], static_cast<GLsizeiptr>(in.size() * sizeof(float)), in.data(), 0);
+    const GlBuffer input = create_buffer(), output = create_buffer();
+    glNamedBufferStorage(input.get(), static_cast<GLsizeiptr>(in.size() * sizeof(float)), in.data(), 0);
     std::vector<glm::vec4> out(2 * probes.size());
-    glNamedBufferStorage(bufs[1], static_cast<GLsizeiptr>(std::max<std::size_t>(out.size(), 1) * 16),
+    glNamedBufferStorage(output.get(), static_cast<GLsizeiptr>(std::max<std::size_t>(out.size(), 1) * 16),
                          nullptr, GL_DYNAMIC_STORAGE_BIT);
-    glUseProgram(program);
-    glUniform1ui(glGetUniformLocation(program, "u_count"), static_cast<GLuint>(probes.size()));
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, bufs[0]);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, bufs[1]);
+    glUseProgram(program.get());
+    glUniform1ui(glGetUniformLocation(program.get(), "u_count"), static_cast<GLuint>(probes.size()));
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, input.get());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, output.get());
     glDispatchCompute(static_cast<GLuint>((probes.size() + 63) / 64), 1, 1);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    glGetNamedBufferSubData(bufs[1], 0, static_cast<GLsizeiptr>(out.size() * 16), out.data());
-    glDeleteBuffers(2, bufs);
-    glDeleteProgram(program);
+    glGetNamedBufferSubData(output.get(), 0, static_cast<GLsizeiptr>(out.size() * 16), out.data());
     return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-/// Shader compiling and linking shared by the GL shooting backend and the view renderer
-/// (private to gpu/). Needs a current context; errors throw GlError with the driver's log.
+/// Shader compiling and linking, and the GL error check, shared by the GL shooting backend and
+/// the view renderer (private to gpu/). Needs a current context; errors throw GlError (with the
+/// driver's log where a shader fails).
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
@@ -13,6 +14,7 @@
 
 #include "exitance/gpu/gl_backend.h"
 #include "exitance_shaders.h"
+#include "gl_objects.h"
 
 namespace exitance::gpu {
 
@@ -26,37 +28,42 @@ inline std::string info_log(GLuint object, bool program) {
     return log;
 }
 
-inline GLuint compile(GLenum stage, const std::string& name, const std::string& defines,
-               const char* body) {
+inline GlShader compile(GLenum stage, const std::string& name, const std::string& defines,
+                        const char* body) {
     const std::string source =
         std::string("#version 450 core\n") + defines + shaders::common_glsl + "\n#line 1\n" + body;
-    const GLuint s = glCreateShader(stage);
+    GlShader s(glCreateShader(stage));
     const char* text = source.c_str();
-    glShaderSource(s, 1, &text, nullptr);
-    glCompileShader(s);
+    glShaderSource(s.get(), 1, &text, nullptr);
+    glCompileShader(s.get());
     GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        const std::string log = info_log(s, false);
-        glDeleteShader(s);
-        throw GlError(fmt::format("shader {} failed to compile:\n{}", name, log));
-    }
+    glGetShaderiv(s.get(), GL_COMPILE_STATUS, &ok);
+    if (!ok) throw GlError(fmt::format("shader {} failed to compile:\n{}", name, info_log(s.get(), false)));
     return s;
 }
 
-inline GLuint link(const std::string& name, std::initializer_list<GLuint> stages) {
-    const GLuint p = glCreateProgram();
-    for (GLuint s : stages) glAttachShader(p, s);
-    glLinkProgram(p);
-    for (GLuint s : stages) glDeleteShader(s);
+/// Links the stages into a program. The caller's list deletes them after (a linked program no
+/// longer needs them).
+inline GlProgram link(const std::string& name, std::initializer_list<GlShader> stages) {
+    GlProgram p(glCreateProgram());
+    for (const GlShader& s : stages) glAttachShader(p.get(), s.get());
+    glLinkProgram(p.get());
     GLint ok = 0;
-    glGetProgramiv(p, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        const std::string log = info_log(p, true);
-        glDeleteProgram(p);
-        throw GlError(fmt::format("program {} failed to link:\n{}", name, log));
-    }
+    glGetProgramiv(p.get(), GL_LINK_STATUS, &ok);
+    if (!ok) throw GlError(fmt::format("program {} failed to link:\n{}", name, info_log(p.get(), true)));
     return p;
+}
+
+/// A program of one compute shader.
+inline GlProgram compute_program(const std::string& name, const char* body, const std::string& defines = "") {
+    return link(name, {compile(GL_COMPUTE_SHADER, name, defines, body)});
+}
+
+/// Throws GlError naming `where` if GL has recorded an error.
+inline void check_gl(const char* where) {
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
+        throw GlError(fmt::format("OpenGL error 0x{:x} in {}", e, where));
+    }
 }
 
 }  // namespace exitance::gpu

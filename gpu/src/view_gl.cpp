@@ -1,3 +1,6 @@
+/// Views drawn by OpenGL from the chart images (view_gl.h): one atlas texture, the scene's
+/// triangles with both sides' atlas positions, one framebuffer per view.
+
 #include "exitance/gpu/view_gl.h"
 
 #include <chrono>
@@ -49,26 +52,8 @@ Atlas pack(const std::vector<solver::ChartImage>& charts, int max_size) {
     return a;
 }
 
-void check(const char* where) {
-    if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
-        throw GlError(fmt::format("OpenGL error 0x{:x} in {}", e, where));
-    }
-}
-
-}  // namespace
-
-std::vector<solver::ViewImage> render_views_gl(const std::vector<scene::View>& views,
-                                               const mesh::SceneMesh& m,
-                                               const std::vector<solver::ChartImage>& charts) {
-    std::vector<solver::ViewImage> out;
-    if (views.empty()) return out;
-    const auto t0 = std::chrono::steady_clock::now();
-    EglContext context;
-    GLint max_size = 0;
-    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
-    const Atlas atlas = pack(charts, max_size);
-
-    // The atlas: every chart image at its place, R32F.
+/// The chart images at their places in one R32F texture, sampled linearly.
+GlTexture atlas_texture(const std::vector<solver::ChartImage>& charts, const Atlas& atlas) {
     std::vector<float> texels(std::size_t(atlas.width) * std::size_t(atlas.height), 0.0f);
     for (std::size_t r = 0; r < charts.size(); ++r) {
         const solver::ChartImage& c = charts[r];
@@ -77,16 +62,25 @@ std::vector<solver::ViewImage> render_views_gl(const std::vector<scene::View>& v
                         texels.begin() + std::ptrdiff_t(atlas.at[r].y + j) * atlas.width + atlas.at[r].x);
         }
     }
-    GLuint tex = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &tex);
-    glTextureStorage2D(tex, 1, GL_R32F, atlas.width, atlas.height);
-    glTextureSubImage2D(tex, 0, 0, 0, atlas.width, atlas.height, GL_RED, GL_FLOAT, texels.data());
-    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    GlTexture tex = create_texture(GL_TEXTURE_2D);
+    glTextureStorage2D(tex.get(), 1, GL_R32F, atlas.width, atlas.height);
+    glTextureSubImage2D(tex.get(), 0, 0, 0, atlas.width, atlas.height, GL_RED, GL_FLOAT, texels.data());
+    glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    return tex;
+}
 
-    // Three vertices per triangle: a vertex shared by two regions has two chart positions.
+/// The scene's triangles, three vertices each (a vertex shared by two regions has two chart
+/// positions), with the atlas positions of both sides.
+struct ViewMesh {
+    GlBuffer vbo;
+    GlVertexArray vao;
+    GLsizei vertices = 0;
+};
+
+ViewMesh view_mesh(const mesh::SceneMesh& m, const Atlas& atlas) {
     struct Vertex {
         float pos[3], front[2], back[2], plane[4];
     };
@@ -113,11 +107,13 @@ std::vector<solver::ViewImage> render_views_gl(const std::vector<scene::View>& v
             verts.push_back(v);
         }
     }
-    GLuint vbo = 0, vao = 0;
-    glCreateBuffers(1, &vbo);
-    glNamedBufferStorage(vbo, GLsizeiptr(verts.size() * sizeof(Vertex)), verts.data(), 0);
-    glCreateVertexArrays(1, &vao);
-    glVertexArrayVertexBuffer(vao, 0, vbo, 0, sizeof(Vertex));
+    ViewMesh out;
+    out.vertices = GLsizei(verts.size());
+    out.vbo = create_buffer();
+    glNamedBufferStorage(out.vbo.get(), GLsizeiptr(verts.size() * sizeof(Vertex)), verts.data(), 0);
+    out.vao = create_vertex_array();
+    const GLuint vao = out.vao.get();
+    glVertexArrayVertexBuffer(vao, 0, out.vbo.get(), 0, sizeof(Vertex));
     const std::array<std::pair<int, std::size_t>, 4> attribs = {
         {{3, offsetof(Vertex, pos)}, {2, offsetof(Vertex, front)}, {2, offsetof(Vertex, back)}, {4, offsetof(Vertex, plane)}}};
     for (GLuint a = 0; a < attribs.size(); ++a) {
@@ -125,67 +121,87 @@ std::vector<solver::ViewImage> render_views_gl(const std::vector<scene::View>& v
         glVertexArrayAttribFormat(vao, a, attribs[a].first, GL_FLOAT, GL_FALSE, GLuint(attribs[a].second));
         glVertexArrayAttribBinding(vao, a, 0);
     }
-    const GLuint program = link("view", {compile(GL_VERTEX_SHADER, "view.vert", "", shaders::view_vert),
-                                         compile(GL_FRAGMENT_SHADER, "view.frag", "", shaders::view_frag)});
-    check("view setup");
+    return out;
+}
 
+/// One view drawn into a framebuffer of its own and read back, top row first.
+solver::ViewImage render_view(const scene::View& view, const mesh::SceneMesh& m, const Atlas& atlas,
+                              const GlTexture& atlas_tex, const ViewMesh& mesh, const GlProgram& program) {
     glm::dvec3 lo = m.bounds_min, hi = m.bounds_max;
     const double diag = std::max(1e-3, glm::length(hi - lo));
-    for (const scene::View& view : views) {
-        const solver::Camera cam = solver::camera(view);
-        GLuint color = 0, depth = 0, fbo = 0;
-        glCreateTextures(GL_TEXTURE_2D, 1, &color);
-        glTextureStorage2D(color, 1, GL_R32F, view.width, view.height);
-        glCreateRenderbuffers(1, &depth);
-        glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT32F, view.width, view.height);
-        glCreateFramebuffers(1, &fbo);
-        glNamedFramebufferTexture(fbo, GL_COLOR_ATTACHMENT0, color, 0);
-        glNamedFramebufferRenderbuffer(fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-        if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            throw GlError(fmt::format("the framebuffer of view '{}' is incomplete", view.name));
-        }
-        const double far = 2.0 * (diag + glm::length(cam.eye - 0.5 * (lo + hi)));
-        const double near = 1e-4 * far;
-        const glm::dmat4 proj = glm::perspective(2.0 * std::atan(cam.tan_half_h),
-                                                 double(view.width) / double(view.height), near, far);
-        const glm::mat4 view_proj(proj * glm::lookAt(cam.eye, cam.eye + cam.forward, cam.up));
-
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        glViewport(0, 0, view.width, view.height);
-        const float zero = 0.0f, one = 1.0f;
-        glClearNamedFramebufferfv(fbo, GL_COLOR, 0, &zero);
-        glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &one);
-        glEnable(GL_DEPTH_TEST);
-        glDisable(GL_CULL_FACE);
-        glUseProgram(program);
-        glUniformMatrix4fv(glGetUniformLocation(program, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
-        glUniform3f(glGetUniformLocation(program, "u_eye"), float(cam.eye.x), float(cam.eye.y), float(cam.eye.z));
-        glUniform2f(glGetUniformLocation(program, "u_atlas_size"), float(atlas.width), float(atlas.height));
-        glUniform1i(glGetUniformLocation(program, "u_atlas"), 0);
-        glBindTextureUnit(0, tex);
-        glBindVertexArray(vao);
-        glDrawArrays(GL_TRIANGLES, 0, GLsizei(verts.size()));
-
-        solver::ViewImage img{view.name, view.width, view.height,
-                              std::vector<float>(std::size_t(view.width) * std::size_t(view.height)), "gl"};
-        std::vector<float> rows(img.luminance.size());
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(0, 0, view.width, view.height, GL_RED, GL_FLOAT, rows.data());
-        check("view readback");
-        for (int y = 0; y < view.height; ++y) {  // GL's row 0 is the bottom
-            std::copy_n(rows.begin() + std::ptrdiff_t(view.height - 1 - y) * view.width, view.width,
-                        img.luminance.begin() + std::ptrdiff_t(y) * view.width);
-        }
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDeleteFramebuffers(1, &fbo);
-        glDeleteRenderbuffers(1, &depth);
-        glDeleteTextures(1, &color);
-        out.push_back(std::move(img));
+    const solver::Camera cam = solver::camera(view);
+    const GlTexture color = create_texture(GL_TEXTURE_2D);
+    glTextureStorage2D(color.get(), 1, GL_R32F, view.width, view.height);
+    const GlRenderbuffer depth = create_renderbuffer();
+    glNamedRenderbufferStorage(depth.get(), GL_DEPTH_COMPONENT32F, view.width, view.height);
+    const GlFramebuffer fbo = create_framebuffer();
+    glNamedFramebufferTexture(fbo.get(), GL_COLOR_ATTACHMENT0, color.get(), 0);
+    glNamedFramebufferRenderbuffer(fbo.get(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.get());
+    if (glCheckNamedFramebufferStatus(fbo.get(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw GlError(fmt::format("the framebuffer of view '{}' is incomplete", view.name));
     }
-    glDeleteProgram(program);
-    glDeleteVertexArrays(1, &vao);
-    glDeleteBuffers(1, &vbo);
-    glDeleteTextures(1, &tex);
+    const double far = 2.0 * (diag + glm::length(cam.eye - 0.5 * (lo + hi)));
+    const double near = 1e-4 * far;
+    const glm::dmat4 proj = glm::perspective(2.0 * std::atan(cam.tan_half_h),
+                                             double(view.width) / double(view.height), near, far);
+    const glm::mat4 view_proj(proj * glm::lookAt(cam.eye, cam.eye + cam.forward, cam.up));
+
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
+    glViewport(0, 0, view.width, view.height);
+    const float zero = 0.0f, one = 1.0f;
+    glClearNamedFramebufferfv(fbo.get(), GL_COLOR, 0, &zero);
+    glClearNamedFramebufferfv(fbo.get(), GL_DEPTH, 0, &one);
+    glEnable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    const GLuint p = program.get();
+    glUseProgram(p);
+    glUniformMatrix4fv(glGetUniformLocation(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
+    glUniform3f(glGetUniformLocation(p, "u_eye"), float(cam.eye.x), float(cam.eye.y), float(cam.eye.z));
+    glUniform2f(glGetUniformLocation(p, "u_atlas_size"), float(atlas.width), float(atlas.height));
+    glUniform1i(glGetUniformLocation(p, "u_atlas"), 0);
+    glBindTextureUnit(0, atlas_tex.get());
+    glBindVertexArray(mesh.vao.get());
+    glDrawArrays(GL_TRIANGLES, 0, mesh.vertices);
+
+    solver::ViewImage img{view.name, view.width, view.height,
+                          std::vector<float>(std::size_t(view.width) * std::size_t(view.height)), "gl"};
+    std::vector<float> rows(img.luminance.size());
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, view.width, view.height, GL_RED, GL_FLOAT, rows.data());
+    check_gl("view readback");
+    for (int y = 0; y < view.height; ++y) {  // GL's row 0 is the bottom
+        std::copy_n(rows.begin() + std::ptrdiff_t(view.height - 1 - y) * view.width, view.width,
+                    img.luminance.begin() + std::ptrdiff_t(y) * view.width);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return img;
+}
+
+/// Every view, drawn in the current context; the GL objects are gone when it returns.
+std::vector<solver::ViewImage> render_all(const std::vector<scene::View>& views, const mesh::SceneMesh& m,
+                                          const std::vector<solver::ChartImage>& charts) {
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    const Atlas atlas = pack(charts, max_size);
+    const GlTexture atlas_tex = atlas_texture(charts, atlas);
+    const ViewMesh mesh = view_mesh(m, atlas);
+    const GlProgram program = link("view", {compile(GL_VERTEX_SHADER, "view.vert", "", shaders::view_vert),
+                                            compile(GL_FRAGMENT_SHADER, "view.frag", "", shaders::view_frag)});
+    check_gl("view setup");
+    std::vector<solver::ViewImage> out;
+    for (const scene::View& view : views) out.push_back(render_view(view, m, atlas, atlas_tex, mesh, program));
+    return out;
+}
+
+}  // namespace
+
+std::vector<solver::ViewImage> render_views_gl(const std::vector<scene::View>& views,
+                                               const mesh::SceneMesh& m,
+                                               const std::vector<solver::ChartImage>& charts) {
+    if (views.empty()) return {};
+    const auto t0 = std::chrono::steady_clock::now();
+    const EglContext context;
+    std::vector<solver::ViewImage> out = render_all(views, m, charts);
     const double seconds = seconds_since(t0);
     for (solver::ViewImage& img : out) img.seconds = seconds / double(out.size());
     return out;

@@ -1,0 +1,102 @@
+#pragma once
+/// GL objects that delete themselves (private to gpu/): move-only owners of one GL name each.
+/// Destroy them while their context is current, that is before the EglContext that made them.
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+
+#include <utility>
+
+namespace exitance::gpu {
+
+/// Owns the GL name it was given (0 for none) and deletes it with `Delete`.
+template <void (*Delete)(GLuint)>
+class GlObject {
+public:
+    GlObject() = default;
+    explicit GlObject(GLuint id) : id_(id) {}
+    ~GlObject() { reset(); }
+    GlObject(const GlObject&) = delete;
+    GlObject& operator=(const GlObject&) = delete;
+    GlObject(GlObject&& other) noexcept : id_(std::exchange(other.id_, 0)) {}
+    GlObject& operator=(GlObject&& other) noexcept {
+        if (this != &other) {
+            reset();
+            id_ = std::exchange(other.id_, 0);
+        }
+        return *this;
+    }
+
+    /// The GL name, 0 when empty; it stays owned here.
+    [[nodiscard]] GLuint get() const { return id_; }
+    explicit operator bool() const { return id_ != 0; }
+
+    /// Deletes the object now (nothing when empty).
+    void reset() {
+        if (id_ != 0) Delete(std::exchange(id_, 0));
+    }
+
+private:
+    GLuint id_ = 0;
+};
+
+namespace gl_delete {
+inline void buffer(GLuint id) { glDeleteBuffers(1, &id); }
+inline void texture(GLuint id) { glDeleteTextures(1, &id); }
+inline void framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+inline void renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+inline void vertex_array(GLuint id) { glDeleteVertexArrays(1, &id); }
+inline void query(GLuint id) { glDeleteQueries(1, &id); }
+inline void shader(GLuint id) { glDeleteShader(id); }
+inline void program(GLuint id) { glDeleteProgram(id); }
+}  // namespace gl_delete
+
+using GlBuffer = GlObject<gl_delete::buffer>;
+using GlTexture = GlObject<gl_delete::texture>;
+using GlFramebuffer = GlObject<gl_delete::framebuffer>;
+using GlRenderbuffer = GlObject<gl_delete::renderbuffer>;
+using GlVertexArray = GlObject<gl_delete::vertex_array>;
+using GlQuery = GlObject<gl_delete::query>;
+using GlShader = GlObject<gl_delete::shader>;
+using GlProgram = GlObject<gl_delete::program>;
+
+/// A new buffer name with no storage yet (glCreateBuffers).
+inline GlBuffer create_buffer() {
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    return GlBuffer(id);
+}
+
+/// A new texture of `target`, no storage yet (glCreateTextures).
+inline GlTexture create_texture(GLenum target) {
+    GLuint id = 0;
+    glCreateTextures(target, 1, &id);
+    return GlTexture(id);
+}
+
+inline GlFramebuffer create_framebuffer() {
+    GLuint id = 0;
+    glCreateFramebuffers(1, &id);
+    return GlFramebuffer(id);
+}
+
+inline GlRenderbuffer create_renderbuffer() {
+    GLuint id = 0;
+    glCreateRenderbuffers(1, &id);
+    return GlRenderbuffer(id);
+}
+
+inline GlVertexArray create_vertex_array() {
+    GLuint id = 0;
+    glCreateVertexArrays(1, &id);
+    return GlVertexArray(id);
+}
+
+/// A new query name (glGenQueries): its first use, such as glQueryCounter, gives it a target.
+inline GlQuery gen_query() {
+    GLuint id = 0;
+    glGenQueries(1, &id);
+    return GlQuery(id);
+}
+
+}  // namespace exitance::gpu
