@@ -27,6 +27,7 @@ add_custom_command(
 add_library(exitance_gpu
   src/egl_context.cpp
   src/gl_backend.cpp
+  src/gl_upload.cpp
   src/view_gl.cpp
   ${EXITANCE_SHADER_HEADER}
 )

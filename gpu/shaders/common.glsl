@@ -103,7 +103,7 @@ float solid_angle_parallelogram(vec3 o, vec3 corner, vec3 du, vec3 dv) {
 // texelFetch gathers a vector of lanes at once, where an SSBO read at a per-lane index is a
 // scalar loop on llvmpipe (measured on the office at 1 M texels: docs/PERFORMANCE.md).
 // One fetch per texel and four per chart (each fetch is a gather of every lane, so the
-// records are packed: gl_backend.cpp's GpuTexel and GpuChart).
+// records are packed: gl_backend_impl.h's GpuTexel and GpuChart).
 struct Texel {
     vec2 uv;      // centroid in chart cell units; its cell is floor(uv) (the host sees to it)
     float area;
