@@ -41,6 +41,8 @@ struct GpuResult {
     float arrived, absorbed, unshot, unshot_magnitude, pad[2];
 };
 
+/// The shooting backend in the context current on this thread: it must outlive every object
+/// here (OwningGlBackend, in gl_backend.cpp, owns both and destroys this first).
 class GlBackend final : public solver::ShootingBackend {
 public:
     /// Builds the programs; the scene's objects come with upload().

@@ -1,7 +1,6 @@
 #pragma once
-/// Shader compiling and linking, and the GL error check, shared by the GL shooting backend and
-/// the view renderer (private to gpu/). Needs a current context; errors throw GlError (with the
-/// driver's log where a shader fails).
+/// Shader building and the GL error check shared by the shooting backend and the view renderer
+/// (private to gpu/). Needs a current context; failures throw GlError, a shader's with its log.
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
