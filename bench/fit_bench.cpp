@@ -25,7 +25,8 @@ void BM_FitOffice(benchmark::State& state) {
                    {"solver.adaptive", "false"}};
     app::Prepared p = app::prepare(dir + "office_fit.toml", o);
     p.mesh = mesh::build_scene_mesh(p.c, calibration::transport_mesh_settings(p.c.solver));
-    const std::vector<scene::Sensor> readings = calibration::read_measurements(dir + "measurements.csv");
+    const std::vector<scene::Sensor> readings =
+        calibration::read_measurements(dir + "measurements.csv");
     double transport_s = 0.0, fit_s = 0.0;
     for (auto _ : state) {
         auto backend = solver::make_cpu_backend();
@@ -39,7 +40,8 @@ void BM_FitOffice(benchmark::State& state) {
     }
     state.counters["patches"] = double(p.mesh.patches.size());
     state.counters["readings"] = double(readings.size());
-    state.counters["transport_s"] = benchmark::Counter(transport_s, benchmark::Counter::kAvgIterations);
+    state.counters["transport_s"] =
+        benchmark::Counter(transport_s, benchmark::Counter::kAvgIterations);
     state.counters["fit_s"] = benchmark::Counter(fit_s, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_FitOffice)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);

@@ -36,7 +36,8 @@ app::Prepared& prepared(long texels) {
     if (texels > 0) {
         const double h = std::sqrt(p.mesh.total_area_m2 / double(texels));
         o.overrides.push_back({"solver.texel_size_m", std::to_string(h)});
-        o.overrides.push_back({"solver.patch_size_m", std::to_string(std::max(h, p.c.solver.patch_size_m))});
+        o.overrides.push_back(
+            {"solver.patch_size_m", std::to_string(std::max(h, p.c.solver.patch_size_m))});
         p = app::prepare(g_case, o);
     }
     return cache.emplace(texels, std::move(p)).first->second;
@@ -76,8 +77,8 @@ void BM_Shot(benchmark::State& state) {
     state.counters["patches"] = double(p.mesh.patches.size());
     state.counters["projection_ms"] = 1e3 * (after.projection - before.projection) / shots;
     state.counters["form_factor_ms"] = 1e3 * (after.form_factor - before.form_factor) / shots;
-    state.counters["texels/s"] = benchmark::Counter(double(p.mesh.texels.size()) * shots,
-                                                    benchmark::Counter::kIsRate);
+    state.counters["texels/s"] =
+        benchmark::Counter(double(p.mesh.texels.size()) * shots, benchmark::Counter::kIsRate);
     state.SetLabel(backend->device());
 }
 
@@ -88,7 +89,8 @@ void BM_Triad(benchmark::State& state) {
         for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
         benchmark::ClobberMemory();
     }
-    state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * int64_t(3 * n * sizeof(double)));
+    state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) *
+                            int64_t(3 * n * sizeof(double)));
 }
 
 BENCHMARK(BM_Triad)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -66,7 +66,8 @@ BENCHMARK(BM_Solve)
     ->Iterations(1);
 
 void BM_Scaling(benchmark::State& state) {
-    solve_once(state, static_cast<int>(state.range(0)), false, static_cast<int>(state.range(1)), false);
+    solve_once(state, static_cast<int>(state.range(0)), false, static_cast<int>(state.range(1)),
+               false);
 }
 BENCHMARK(BM_Scaling)
     ->ArgNames({"case", "texel_mm"})

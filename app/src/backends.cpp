@@ -16,7 +16,9 @@ std::unique_ptr<solver::ShootingBackend> make_cpu(const scene::SolverSettings&) 
     return solver::make_cpu_backend();
 }
 
-std::vector<std::string> describe_cpu() { return {solver::cpu_backend_summary()}; }
+std::vector<std::string> describe_cpu() {
+    return {solver::cpu_backend_summary()};
+}
 
 std::unique_ptr<solver::ShootingBackend> make_gl(const scene::SolverSettings& s) {
     gpu::GlOptions go;
@@ -31,7 +33,8 @@ std::vector<std::string> describe_gl() {
 }
 
 bool software_rasteriser(const std::string& device) {
-    return device.find("llvmpipe") != std::string::npos || device.find("softpipe") != std::string::npos;
+    return device.find("llvmpipe") != std::string::npos ||
+           device.find("softpipe") != std::string::npos;
 }
 
 }  // namespace
@@ -56,7 +59,8 @@ std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSetting
     note.clear();
     if (settings.backend != "auto") {
         const BackendKind* kind = find_backend(settings.backend);
-        if (!kind) throw solver::BackendError(fmt::format("unknown backend '{}'", settings.backend));
+        if (!kind)
+            throw solver::BackendError(fmt::format("unknown backend '{}'", settings.backend));
         try {
             return kind->make_shooter(settings);
         } catch (const solver::BackendError& e) {
@@ -80,10 +84,11 @@ std::unique_ptr<solver::ShootingBackend> make_backend(const scene::SolverSetting
         const double shots = double(std::max<std::size_t>(work.texel_shots, 1));
         const double cpu_s = kCpuTexelShotS * double(work.texels) * shots;
         const double gl_s = kGlStartS + kGlTexelShotS * double(work.texels) * shots;
-        note = fmt::format("auto: {}, since {} texel shots over {} texels would take about "
-                           "{:.2g} s on cpu and {:.2g} s on gl ({})",
-                           cpu_s <= gl_s ? "cpu" : "gl", work.texel_shots, work.texels, cpu_s,
-                           gl_s, "a software rasteriser");
+        note = fmt::format(
+            "auto: {}, since {} texel shots over {} texels would take about "
+            "{:.2g} s on cpu and {:.2g} s on gl ({})",
+            cpu_s <= gl_s ? "cpu" : "gl", work.texel_shots, work.texels, cpu_s, gl_s,
+            "a software rasteriser");
         if (cpu_s <= gl_s) return cpu.make_shooter(settings);
         return fast;
     } catch (const solver::BackendError& e) {

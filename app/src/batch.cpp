@@ -104,7 +104,8 @@ void parse_shard(const std::string& text, BatchOptions& o) {
         if (slash == std::string::npos) throw std::invalid_argument("no slash");
         const int i = std::stoi(text.substr(0, slash), &used_i);
         const int n = std::stoi(text.substr(slash + 1), &used_n);
-        if (used_i != slash || used_n != text.size() - slash - 1) throw std::invalid_argument("junk");
+        if (used_i != slash || used_n != text.size() - slash - 1)
+            throw std::invalid_argument("junk");
         if (n < 1 || i < 0 || i >= n) throw std::out_of_range("range");
         o.shard = i;
         o.shards = n;
@@ -123,7 +124,8 @@ std::vector<std::string> batch_cases(const BatchOptions& o) {
         if (fs::is_directory(in, ec)) {
             std::vector<std::string> found;
             for (const auto& e : fs::recursive_directory_iterator(in)) {
-                if (e.is_regular_file() && e.path().extension() == ".toml") found.push_back(e.path().string());
+                if (e.is_regular_file() && e.path().extension() == ".toml")
+                    found.push_back(e.path().string());
             }
             std::sort(found.begin(), found.end());
             if (found.empty()) {
@@ -137,14 +139,16 @@ std::vector<std::string> batch_cases(const BatchOptions& o) {
         }
     }
     std::vector<std::string> mine;
-    for (std::size_t k = static_cast<std::size_t>(o.shard); k < all.size(); k += static_cast<std::size_t>(o.shards)) {
+    for (std::size_t k = static_cast<std::size_t>(o.shard); k < all.size();
+         k += static_cast<std::size_t>(o.shards)) {
         mine.push_back(all[k]);
     }
     return mine;
 }
 
-BatchRun run_batch(const BatchOptions& o,
-                   const std::function<void(const report::BatchRow&, std::size_t, std::size_t)>& on_done) {
+BatchRun run_batch(
+    const BatchOptions& o,
+    const std::function<void(const report::BatchRow&, std::size_t, std::size_t)>& on_done) {
     const std::vector<std::string> files = batch_cases(o);
     fs::create_directories(o.out / "logs");
     BatchRun run;
@@ -183,9 +187,10 @@ BatchRun run_batch(const BatchOptions& o,
             row.status = "failed";
             row.exit_code = 2;
             row.out_dir.clear();
-            row.message = fmt::format("case name '{}' is also the name of {}: the two would write "
-                                      "one folder; rename one",
-                                      row.case_name, it->second);
+            row.message = fmt::format(
+                "case name '{}' is also the name of {}: the two would write "
+                "one folder; rename one",
+                row.case_name, it->second);
             finish(k);
             continue;
         }
@@ -208,9 +213,14 @@ BatchRun run_batch(const BatchOptions& o,
         while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
             const std::size_t k = todo[next++];
             report::BatchRow& row = run.rows[k];
-            std::vector<std::string> args = {o.exe.string(), "solve", row.file, "--out",
-                                             (o.out / row.case_name).string(), "--quiet",
-                                             "--threads", std::to_string(threads)};
+            std::vector<std::string> args = {o.exe.string(),
+                                             "solve",
+                                             row.file,
+                                             "--out",
+                                             (o.out / row.case_name).string(),
+                                             "--quiet",
+                                             "--threads",
+                                             std::to_string(threads)};
             args.insert(args.end(), o.solve_args.begin(), o.solve_args.end());
             const pid_t pid = spawn(args, o.out / "logs" / (row.case_name + ".log"));
             if (pid < 0) {
@@ -236,15 +246,18 @@ BatchRun run_batch(const BatchOptions& o,
         row.status = row.exit_code == 0 ? "ok" : row.exit_code == 3 ? "not_converged" : "failed";
         if (row.status == "failed") {
             row.message = WIFSIGNALED(status)
-                              ? fmt::format("killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)))
+                              ? fmt::format("killed by signal {} ({})", WTERMSIG(status),
+                                            strsignal(WTERMSIG(status)))
                               : first_error(o.out / "logs" / (row.case_name + ".log"));
         } else {
             read_summary(o.out / row.case_name, row);
         }
         finish(k);
     }
-    report::write_batch(o.out, finished(), fmt::format("exitance batch: {} cases{}", files.size(),
-                                                     o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : ""));
+    report::write_batch(
+        o.out, finished(),
+        fmt::format("exitance batch: {} cases{}", files.size(),
+                    o.shards > 1 ? fmt::format(" (shard {}/{})", o.shard, o.shards) : ""));
     bool failed = false, short_of = false;
     for (const report::BatchRow& r : run.rows) {
         failed |= r.status == "failed";

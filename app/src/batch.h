@@ -13,14 +13,14 @@
 namespace exitance::app {
 
 struct BatchOptions {
-    std::vector<std::string> inputs;        ///< case files, or folders searched for *.toml
+    std::vector<std::string> inputs;  ///< case files, or folders searched for *.toml
     std::filesystem::path out = "out";
     int jobs = 1;
-    int shard = 0, shards = 1;              ///< --shard I/N: cases I, I + N, I + 2N, ...
-    bool resume = false;                    ///< skip cases whose summary.json is complete
-    std::vector<std::string> solve_args;    ///< passed on to each `exitance solve`
-    int threads = 0;                        ///< per case; 0: the machine's cores / jobs
-    std::filesystem::path exe;              ///< this program
+    int shard = 0, shards = 1;            ///< --shard I/N: cases I, I + N, I + 2N, ...
+    bool resume = false;                  ///< skip cases whose summary.json is complete
+    std::vector<std::string> solve_args;  ///< passed on to each `exitance solve`
+    int threads = 0;                      ///< per case; 0: the machine's cores / jobs
+    std::filesystem::path exe;            ///< this program
 };
 
 /// Every case file the inputs name, folders searched recursively, in sorted order, then

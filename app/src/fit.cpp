@@ -24,7 +24,8 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
             for (const scene::Sensor& o : c.sensors) {
                 if (o.name == s.name) {
                     throw scene::InputError(s.loc, fmt::format("sensor '{}' is already in the case "
-                                                               "file ({})", s.name, o.loc.str()));
+                                                               "file ({})",
+                                                               s.name, o.loc.str()));
                 }
             }
             c.sensors.push_back(std::move(s));
@@ -35,13 +36,13 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
         if (s.measured_lux) measured.push_back(s);
     }
     if (measured.size() < c.fit->materials.size()) {
-        throw scene::InputError(c.fit->loc,
-                                fmt::format("{} free material{} but {} measured sensor{}: give at "
-                                            "least as many readings (measured_lux or "
-                                            "--measurements) as free materials",
-                                            c.fit->materials.size(),
-                                            c.fit->materials.size() == 1 ? "" : "s",
-                                            measured.size(), measured.size() == 1 ? "" : "s"));
+        throw scene::InputError(
+            c.fit->loc,
+            fmt::format("{} free material{} but {} measured sensor{}: give at "
+                        "least as many readings (measured_lux or "
+                        "--measurements) as free materials",
+                        c.fit->materials.size(), c.fit->materials.size() == 1 ? "" : "s",
+                        measured.size(), measured.size() == 1 ? "" : "s"));
     }
     p.plan = solver::plan_effects(c, p.mesh);
     const mesh::SceneMesh coarse =
@@ -57,8 +58,9 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
     out.fit = calibration::fit_reflectances(c, measured, t);
     for (const calibration::FitMaterial& fm : out.fit.materials) {
         scene::Material& m = c.materials[static_cast<std::size_t>(fm.material)];
-        m.reflectance_rgb = m.reflectance > 0.0 ? m.reflectance_rgb * (fm.reflectance / m.reflectance)
-                                                : glm::dvec3(fm.reflectance);
+        m.reflectance_rgb = m.reflectance > 0.0
+                                ? m.reflectance_rgb * (fm.reflectance / m.reflectance)
+                                : glm::dvec3(fm.reflectance);
         m.reflectance = fm.reflectance;
     }
     p.plan = solver::plan_effects(c, p.mesh);
@@ -98,9 +100,13 @@ nlohmann::json fit_json(const Prepared& p, const FitRun& r) {
             {"rms_residual_lux", n > 0 ? std::sqrt(ss / n) : 0.0},
             {"iterations", r.fit.iterations},
             {"time_s", r.time_s},
-            {"model", {{"rms_before_lux", r.fit.rms_before}, {"rms_after_lux", r.fit.rms_after},
-                       {"mbe_before_lux", r.fit.mbe_before}, {"mbe_after_lux", r.fit.mbe_after},
-                       {"transport_s", r.fit.transport_s}, {"fit_s", r.fit.fit_s}}},
+            {"model",
+             {{"rms_before_lux", r.fit.rms_before},
+              {"rms_after_lux", r.fit.rms_after},
+              {"mbe_before_lux", r.fit.mbe_before},
+              {"mbe_after_lux", r.fit.mbe_after},
+              {"transport_s", r.fit.transport_s},
+              {"fit_s", r.fit.fit_s}}},
             {"correlation", r.fit.correlation},
             {"warnings", warnings}};
 }

@@ -45,12 +45,11 @@ app::RunOptions run_options(const CommonArgs& a) {
     for (const std::string& s : a.sets) {
         const auto eq = s.find('=');
         if (eq == std::string::npos || eq == 0) {
-            throw scene::InputError({"--set", 1, 1},
-                                    fmt::format("'{}' is not KEY=VALUE", s));
+            throw scene::InputError({"--set", 1, 1}, fmt::format("'{}' is not KEY=VALUE", s));
         }
         o.overrides.push_back({s.substr(0, eq), s.substr(eq + 1)});
     }
-    o.progress = a.quiet                    ? app::RunOptions::Progress::none
+    o.progress = a.quiet                   ? app::RunOptions::Progress::none
                  : ::isatty(STDERR_FILENO) ? app::RunOptions::Progress::live
                                            : app::RunOptions::Progress::lines;
     return o;
@@ -71,7 +70,8 @@ int report_stop(const app::Prepared& p, const solver::Solution& s) {
                          static_cast<long long>(p.c.solver.max_shots), p.c.solver.converge,
                          100.0 * s.unshot_fraction);
         }
-        if (!s.thermal.converged) std::fprintf(stderr, "%s\n", app::thermal_stop_message(p, s).c_str());
+        if (!s.thermal.converged)
+            std::fprintf(stderr, "%s\n", app::thermal_stop_message(p, s).c_str());
         return kNotConverged;
     }
     return kOk;
@@ -83,8 +83,8 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
     print_warnings(p);
     report::RunInfo info;
     const solver::Solution s = app::run(p, o, info);
-    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / p.c.name
-                                                      : std::filesystem::path(out_arg);
+    const std::filesystem::path out =
+        out_arg.empty() ? std::filesystem::path("out") / p.c.name : std::filesystem::path(out_arg);
     const std::vector<solver::ViewImage> views = app::render_views(p, s, info);
     report::write_outputs(out, p.c, p.mesh, p.plan, s, info, views);
     std::fputs(report::format_summary(p.c, p.mesh, p.plan, s, info).c_str(), stdout);
@@ -96,10 +96,11 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
     if (a.profile && s.shots > 0) {
         const double n = double(s.shots);
         const report::Timing& t = info.timing;
-        std::printf("profile   %lld shots on %s: projection %.3f ms/shot, form factors %.3f ms/shot, "
-                    "the rest %.3f ms/shot\n",
-                    s.shots, info.backend.c_str(), 1e3 * t.projection / n, 1e3 * t.form_factor / n,
-                    1e3 * std::max(0.0, t.direct + t.solve - t.projection - t.form_factor) / n);
+        std::printf(
+            "profile   %lld shots on %s: projection %.3f ms/shot, form factors %.3f ms/shot, "
+            "the rest %.3f ms/shot\n",
+            s.shots, info.backend.c_str(), 1e3 * t.projection / n, 1e3 * t.form_factor / n,
+            1e3 * std::max(0.0, t.direct + t.solve - t.projection - t.form_factor) / n);
     }
     return report_stop(p, s);
 }
@@ -113,17 +114,18 @@ int cmd_check(const CommonArgs& a) {
     std::printf("quality   %s\n", scene::to_string(s.quality));
     for (scene::Quality q : {scene::Quality::draft, scene::Quality::normal, scene::Quality::high}) {
         const scene::SolverSettings ps = scene::preset(q);
-        std::printf("  preset %-7s texel_size_m %-6g patch_size_m %-5g converge %-7g "
-                    "shooter_samples %-2d refine_cv %-4g refine_effect %g\n",
-                    scene::to_string(q), ps.texel_size_m, ps.patch_size_m, ps.converge,
-                    ps.shooter_samples, ps.refine_cv, ps.refine_effect);
+        std::printf(
+            "  preset %-7s texel_size_m %-6g patch_size_m %-5g converge %-7g "
+            "shooter_samples %-2d refine_cv %-4g refine_effect %g\n",
+            scene::to_string(q), ps.texel_size_m, ps.patch_size_m, ps.converge, ps.shooter_samples,
+            ps.refine_cv, ps.refine_effect);
     }
-    std::printf("  in use         texel_size_m %-6g patch_size_m %-5g converge %-7g "
-                "shooter_samples %-2d refine_cv %-4g refine_effect %g adaptive %s max_shots %lld "
-                "backend %s\n",
-                s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples, s.refine_cv, s.refine_effect,
-                s.adaptive ? "true" : "false", static_cast<long long>(s.max_shots),
-                s.backend.c_str());
+    std::printf(
+        "  in use         texel_size_m %-6g patch_size_m %-5g converge %-7g "
+        "shooter_samples %-2d refine_cv %-4g refine_effect %g adaptive %s max_shots %lld "
+        "backend %s\n",
+        s.texel_size_m, s.patch_size_m, s.converge, s.shooter_samples, s.refine_cv, s.refine_effect,
+        s.adaptive ? "true" : "false", static_cast<long long>(s.max_shots), s.backend.c_str());
     auto effect = [](const char* n, const solver::EffectDecision& d) {
         std::printf("  %-16s %-4s %s\n", n, d.on ? "on" : "off", d.why.c_str());
     };
@@ -144,8 +146,8 @@ int cmd_check(const CommonArgs& a) {
         std::printf("grid      %s: %zu points at %.3g m\n", g.name.c_str(), g.points.size(),
                     g.spacing_m);
     }
-    std::printf("luminaires %zu, sensors %zu, expectations %zu\n",
-                p.c.luminaire_instances().size(), p.c.sensors.size(), p.c.expects.size());
+    std::printf("luminaires %zu, sensors %zu, expectations %zu\n", p.c.luminaire_instances().size(),
+                p.c.sensors.size(), p.c.expects.size());
     return kOk;
 }
 
@@ -167,8 +169,8 @@ int cmd_validate(const std::vector<std::string>& cases, const CommonArgs& a) {
         for (const app::CheckResult& r : app::check_expectations(p, s)) {
             ++total;
             failed += r.pass ? 0 : 1;
-            std::printf("%-28s %-52s %12.6g %12.6g %10.3g %s\n", p.c.name.c_str(),
-                        r.what.c_str(), r.expected, r.got, r.error, r.pass ? "pass" : "FAIL");
+            std::printf("%-28s %-52s %12.6g %12.6g %10.3g %s\n", p.c.name.c_str(), r.what.c_str(),
+                        r.expected, r.got, r.error, r.pass ? "pass" : "FAIL");
         }
         std::printf("%-28s %lld shots, balance error %.2g, %.2f s\n", p.c.name.c_str(), s.shots,
                     s.energy.balance_error(), info.timing.total);
@@ -187,17 +189,16 @@ int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
     auto backend = app::make_backend(p.c.solver, note);
     const solver::BackendOptions bo = app::backend_options(p.c.solver, p.plan);
     const solver::ViewFactors vf = solver::view_factors(p.mesh, *backend, bo);
-    const double time_s =
-        seconds_since(t0);
+    const double time_s = seconds_since(t0);
     report::RunInfo info;
     info.version = app::kVersion;
     info.backend = backend->name();
     info.device = backend->device();
     info.quality = scene::to_string(p.c.solver.quality);
-    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / p.c.name
-                                                      : std::filesystem::path(out_arg);
-    const solver::Enclosure enclosure = p.plan.thermal.on ? p.plan.enclosure
-                                                          : solver::probe_enclosure(p.mesh);
+    const std::filesystem::path out =
+        out_arg.empty() ? std::filesystem::path("out") / p.c.name : std::filesystem::path(out_arg);
+    const solver::Enclosure enclosure =
+        p.plan.thermal.on ? p.plan.enclosure : solver::probe_enclosure(p.mesh);
     std::fputs(report::write_viewfactors(out, p.c, vf, enclosure, info, time_s).c_str(), stdout);
     std::printf("report    %s/viewfactors.csv\n", out.string().c_str());
     return kOk;
@@ -210,17 +211,18 @@ int cmd_fit(const CommonArgs& a, const std::string& out_arg, const std::string& 
     report::RunInfo info;
     const app::FitRun r = app::fit_case(p, o, measurements, info);
     for (const std::string& w : r.fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / p.c.name
-                                                      : std::filesystem::path(out_arg);
+    const std::filesystem::path out =
+        out_arg.empty() ? std::filesystem::path("out") / p.c.name : std::filesystem::path(out_arg);
     const std::vector<solver::ViewImage> views = app::render_views(p, r.solution, info);
     report::write_outputs(out, p.c, p.mesh, p.plan, r.solution, info, views);
     report::write_file_atomic(out / "fit.json", app::fit_json(p, r).dump(2) + "\n");
     const report::FitSection section = app::fit_section(p, r);
     report::write_report_html(out, p.c, p.mesh, p.plan, r.solution, info, &section, views);
-    std::printf("exitance %s: fit of '%s' on %s, %zu readings, transport %.2f s, fit %.2f s, "
-                "%d iterations\n",
-                app::kVersion, p.c.name.c_str(), info.backend.c_str(), r.fit.sensors.size(),
-                r.fit.transport_s, r.fit.fit_s, r.fit.iterations);
+    std::printf(
+        "exitance %s: fit of '%s' on %s, %zu readings, transport %.2f s, fit %.2f s, "
+        "%d iterations\n",
+        app::kVersion, p.c.name.c_str(), info.backend.c_str(), r.fit.sensors.size(),
+        r.fit.transport_s, r.fit.fit_s, r.fit.iterations);
     for (const calibration::FitMaterial& m : r.fit.materials) {
         std::printf("  %-20s %s %.4f +- %.4f (initial %.4f)\n", m.name.c_str(),
                     m.fitted ? "reflectance" : "NOT FITTED ", m.reflectance, m.std, m.initial);
@@ -231,8 +233,8 @@ int cmd_fit(const CommonArgs& a, const std::string& out_arg, const std::string& 
     return report_stop(p, r.solution);
 }
 
-int cmd_batch(const std::vector<std::string>& cases, const CommonArgs& a, const std::string& out_arg,
-              int jobs, const std::string& shard, bool resume) {
+int cmd_batch(const std::vector<std::string>& cases, const CommonArgs& a,
+              const std::string& out_arg, int jobs, const std::string& shard, bool resume) {
     app::BatchOptions o;
     o.inputs = cases;
     o.out = out_arg.empty() ? std::filesystem::path("out") : std::filesystem::path(out_arg);
@@ -248,14 +250,15 @@ int cmd_batch(const std::vector<std::string>& cases, const CommonArgs& a, const 
     const std::size_t n = app::batch_cases(o).size();
     std::fprintf(stderr, "batch: %zu case%s, %d at a time, into %s/\n", n, n == 1 ? "" : "s",
                  std::max(1, jobs), o.out.string().c_str());
-    const app::BatchRun run = app::run_batch(o, [](const report::BatchRow& r, std::size_t done,
-                                                   std::size_t total) {
-        std::string figures;
-        if (r.avg_lux) figures = fmt::format(", {} Em {:.1f} lx, U0 {:.2f}", r.grid, *r.avg_lux, *r.u0);
-        std::fprintf(stderr, "batch [%zu/%zu] %s: %s (exit %d), %.1f s%s%s%s\n", done, total,
-                     r.case_name.c_str(), r.status.c_str(), r.exit_code, r.time_s, figures.c_str(),
-                     r.message.empty() ? "" : ": ", r.message.c_str());
-    });
+    const app::BatchRun run =
+        app::run_batch(o, [](const report::BatchRow& r, std::size_t done, std::size_t total) {
+            std::string figures;
+            if (r.avg_lux)
+                figures = fmt::format(", {} Em {:.1f} lx, U0 {:.2f}", r.grid, *r.avg_lux, *r.u0);
+            std::fprintf(stderr, "batch [%zu/%zu] %s: %s (exit %d), %.1f s%s%s%s\n", done, total,
+                         r.case_name.c_str(), r.status.c_str(), r.exit_code, r.time_s,
+                         figures.c_str(), r.message.empty() ? "" : ": ", r.message.c_str());
+        });
     std::size_t failed = 0;
     for (const report::BatchRow& r : run.rows) failed += r.status == "failed" ? 1 : 0;
     std::printf("batch     %zu cases, %zu failed\nreport    %s/batch.csv, %s/batch.html\n",
@@ -270,25 +273,30 @@ int cmd_sweep(const CommonArgs& a, const std::string& out_arg) {
     const app::Sweep sw = app::run_sweep(a.case_path, o, [&](const report::SweepRow& r) {
         if (!std::exchange(header, true)) {
             std::printf("%-38s %9s %9s %9s %5s %10s %8s %12s %12s\n", "setting", "texel_m",
-                        "patch_m", "converge", "ss", "time_s", "shots", "max_rel_err", "mean_rel_err");
+                        "patch_m", "converge", "ss", "time_s", "shots", "max_rel_err",
+                        "mean_rel_err");
         }
         all_converged = all_converged && r.converged;
-        std::printf("%-38s %9.4g %9.4g %9.3g %5d %10.3f %8lld %12.3g %12.3g%s\n",
-                    r.setting.c_str(), r.texel_size_m, r.patch_size_m, r.converge,
-                    r.shooter_samples, r.time_s, r.shots, r.max_rel_error, r.mean_rel_error,
-                    r.reference ? "  (reference)" : r.converged ? "" : "  (max_shots)");
+        std::printf("%-38s %9.4g %9.4g %9.3g %5d %10.3f %8lld %12.3g %12.3g%s\n", r.setting.c_str(),
+                    r.texel_size_m, r.patch_size_m, r.converge, r.shooter_samples, r.time_s,
+                    r.shots, r.max_rel_error, r.mean_rel_error,
+                    r.reference   ? "  (reference)"
+                    : r.converged ? ""
+                                  : "  (max_shots)");
         std::fflush(stdout);
     });
     for (const std::string& w : sw.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    const std::filesystem::path out = out_arg.empty() ? std::filesystem::path("out") / sw.name
-                                                      : std::filesystem::path(out_arg);
+    const std::filesystem::path out =
+        out_arg.empty() ? std::filesystem::path("out") / sw.name : std::filesystem::path(out_arg);
     report::write_sweep(out, sw.rows, sw.title, sw.against);
     std::printf("errors against %s; Pareto front:", sw.against.c_str());
-    for (std::size_t i : report::pareto_front(sw.rows)) std::printf(" '%s'", sw.rows[i].setting.c_str());
+    for (std::size_t i : report::pareto_front(sw.rows))
+        std::printf(" '%s'", sw.rows[i].setting.c_str());
     std::printf("\nreport    %s/sweep.csv, sweep.svg\n", out.string().c_str());
     if (!all_converged) {
-        std::fprintf(stderr, "exitance: rungs marked (max_shots) stopped at max_shots before "
-                             "converge was reached; their errors include the unshot remainder\n");
+        std::fprintf(stderr,
+                     "exitance: rungs marked (max_shots) stopped at max_shots before "
+                     "converge was reached; their errors include the unshot remainder\n");
         return kNotConverged;
     }
     return kOk;
@@ -302,7 +310,8 @@ int cmd_info() {
         try {
             const std::vector<std::string> lines = k.describe();
             std::printf("  %-5s available: %s\n", k.name, lines.front().c_str());
-            for (std::size_t i = 1; i < lines.size(); ++i) std::printf("        %s\n", lines[i].c_str());
+            for (std::size_t i = 1; i < lines.size(); ++i)
+                std::printf("        %s\n", lines[i].c_str());
             if (k.preferred) automatic = k.name;
         } catch (const solver::BackendError& e) {
             std::printf("  %-5s unavailable: %s\n", k.name, e.what());
@@ -341,10 +350,12 @@ int main(int argc, char** argv) {
     solve->add_option("--out", out, "output folder (default out/<case name>)");
     solve->add_flag("--profile", a.profile, "print milliseconds per shot for each stage");
     add_common(solve, true);
-    CLI::App* check = cli.add_subcommand("check", "validate input, print the effect plan and mesh size");
+    CLI::App* check =
+        cli.add_subcommand("check", "validate input, print the effect plan and mesh size");
     check->add_option("case", a.case_path, "case file (TOML)")->required();
     add_common(check, false);
-    CLI::App* validate = cli.add_subcommand("validate", "run cases with [[expect]] and print pass/fail");
+    CLI::App* validate =
+        cli.add_subcommand("validate", "run cases with [[expect]] and print pass/fail");
     validate->add_option("cases", cases, "case files")->required();
     add_common(validate, true);
     CLI::App* viewfactors = cli.add_subcommand(
@@ -363,27 +374,31 @@ int main(int argc, char** argv) {
     sweep->add_option("case", a.case_path, "case file (TOML)")->required();
     sweep->add_option("--out", out, "output folder (default out/<case name>)");
     add_common(sweep, true);
-    CLI::App* batch = cli.add_subcommand("batch", "solve many cases, some at a time, and tabulate them");
+    CLI::App* batch =
+        cli.add_subcommand("batch", "solve many cases, some at a time, and tabulate them");
     int jobs = 1;
     std::string shard;
     bool resume = false;
     batch->add_option("cases", cases, "case files, or folders searched for *.toml")->required();
-    batch->add_option("--out", out, "output folder (default out): a folder per case, batch.csv, batch.html");
-    batch->add_option("--jobs", jobs, "cases solved at once (default 1)")->check(CLI::Range(1, 256));
-    batch->add_option("--shard", shard, "I/N: only cases I, I+N, I+2N, ... (0-based), for array jobs");
+    batch->add_option("--out", out,
+                      "output folder (default out): a folder per case, batch.csv, batch.html");
+    batch->add_option("--jobs", jobs, "cases solved at once (default 1)")
+        ->check(CLI::Range(1, 256));
+    batch->add_option("--shard", shard,
+                      "I/N: only cases I, I+N, I+2N, ... (0-based), for array jobs");
     batch->add_flag("--resume", resume, "skip cases whose summary.json is complete");
     add_common(batch, true);
     CLI::App* info = cli.add_subcommand("info", "version and backends");
 
     // CLI11 answers an unknown first word with "A subcommand is required"; name it instead.
-    if (argc > 1 && argv[1][0] != '-' && cli.get_subcommands([&](CLI::App* sub) {
-                                               return sub->get_name() == argv[1];
-                                           }).empty()) {
+    if (argc > 1 && argv[1][0] != '-' &&
+        cli.get_subcommands([&](CLI::App* sub) { return sub->get_name() == argv[1]; }).empty()) {
         std::string names;
         for (const CLI::App* sub : cli.get_subcommands({})) {
             names += (names.empty() ? "" : ", ") + sub->get_name();
         }
-        std::fprintf(stderr, "exitance: unknown command '%s' (commands: %s)\n", argv[1], names.c_str());
+        std::fprintf(stderr, "exitance: unknown command '%s' (commands: %s)\n", argv[1],
+                     names.c_str());
         return kBadInput;
     }
     try {

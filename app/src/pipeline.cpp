@@ -37,15 +37,17 @@ public:
             eta = fmt::format("{:.0f} s", std::max(0.0, std::log(unshot / target_) / rate));
         }
         if (!live_) {
-            std::fprintf(stderr, "exitance: %.0f s, shooting (%s), %lld shots, unshot %.3g %%, ETA %s\n",
-                         t, stage, shots, 100.0 * unshot, eta.c_str());
+            std::fprintf(stderr,
+                         "exitance: %.0f s, shooting (%s), %lld shots, unshot %.3g %%, ETA %s\n", t,
+                         stage, shots, 100.0 * unshot, eta.c_str());
             std::fflush(stderr);
             return true;
         }
-        const double done = target_ > 0.0 && unshot > 0.0 && first_unshot_ > target_
-                                ? std::clamp(std::log(first_unshot_ / unshot) /
-                                                 std::log(first_unshot_ / target_), 0.0, 1.0)
-                                : 0.0;
+        const double done =
+            target_ > 0.0 && unshot > 0.0 && first_unshot_ > target_
+                ? std::clamp(std::log(first_unshot_ / unshot) / std::log(first_unshot_ / target_),
+                             0.0, 1.0)
+                : 0.0;
         const int width = 30, filled = static_cast<int>(done * width);
         std::fprintf(stderr, "\r\033[K[%s%s] %s: %lld shots, unshot %.3g %%, ETA %s",
                      std::string(static_cast<std::size_t>(filled), '#').c_str(),
@@ -121,11 +123,14 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     const solver::SolveOptions so = solve_options(p.c.solver, p.plan);
     std::unique_ptr<ProgressLine> bar;
     if (options.progress != RunOptions::Progress::none) {
-        bar = std::make_unique<ProgressLine>(so.converge, options.progress == RunOptions::Progress::live);
+        bar = std::make_unique<ProgressLine>(so.converge,
+                                             options.progress == RunOptions::Progress::live);
     }
     solver::Progress progress;
     if (bar) {
-        progress = [&](const char* stage, long long shots, double u) { return bar->update(stage, shots, u); };
+        progress = [&](const char* stage, long long shots, double u) {
+            return bar->update(stage, shots, u);
+        };
     }
     solver::Solution s = solver::solve(p.c, p.mesh, p.grids, p.plan, *backend, so, progress);
     bar.reset();
@@ -161,7 +166,7 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
                 r.what = fmt::format("grid {} {}", e.name, e.quantity);
                 for (const auto& g : s.grids) {
                     if (g.name != e.name) continue;
-                    r.got = e.quantity == "avg_lux" ? g.avg_lux
+                    r.got = e.quantity == "avg_lux"   ? g.avg_lux
                             : e.quantity == "min_lux" ? g.min_lux
                             : e.quantity == "max_lux" ? g.max_lux
                                                       : g.u0;
@@ -194,7 +199,8 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
                     // escaped (discretisation error in a closed scene) counts against it.
                     r.what = "energy balance (absorbed + unshot = emitted)";
                     r.got = en.emitted_lm > 0.0
-                                ? std::abs(en.emitted_lm - en.absorbed_lm - en.unshot_lm) / en.emitted_lm
+                                ? std::abs(en.emitted_lm - en.absorbed_lm - en.unshot_lm) /
+                                      en.emitted_lm
                                 : 0.0;
                     r.error = r.got;
                     r.pass = r.got <= e.rel_tol;
@@ -235,8 +241,8 @@ std::string thermal_stop_message(const Prepared& p, const solver::Solution& s) {
             "(~{:.3g} shots) are needed; raise max_shots or converge",
             low->emissivity, low->name,
             (low->emissivity_loc.line > 0 ? low->emissivity_loc : low->loc).str(),
-            1.0 - low->emissivity, passes,
-            p.mesh.patches.size(), passes * double(p.mesh.patches.size()));
+            1.0 - low->emissivity, passes, p.mesh.patches.size(),
+            passes * double(p.mesh.patches.size()));
     }
     return msg;
 }

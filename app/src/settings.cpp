@@ -14,7 +14,8 @@ mesh::MeshSettings mesh_settings(const scene::SolverSettings& s) {
     return ms;
 }
 
-solver::BackendOptions backend_options(const scene::SolverSettings& s, const solver::EffectPlan& plan) {
+solver::BackendOptions backend_options(const scene::SolverSettings& s,
+                                       const solver::EffectPlan& plan) {
     solver::BackendOptions bo;
     bo.shadows = plan.shadows.on;
     bo.shooter_samples = s.shooter_samples;
@@ -30,7 +31,8 @@ solver::SolveOptions solve_options(const scene::SolverSettings& s, const solver:
     so.backend = backend_options(s, plan);
     so.two_level.enabled = s.transport == scene::Transport::two_level;
     so.two_level.fine_share = s.fine_share;
-    so.two_level.stride = std::max(1, static_cast<int>(std::lround(s.coarse_spacing_m / s.texel_size_m)));
+    so.two_level.stride =
+        std::max(1, static_cast<int>(std::lround(s.coarse_spacing_m / s.texel_size_m)));
     so.two_level.cluster_size_m = 2.0 * s.patch_size_m;
     so.refine.enabled = s.adaptive;
     so.refine.cv = s.refine_cv;

@@ -14,7 +14,8 @@ namespace exitance::app {
 mesh::MeshSettings mesh_settings(const scene::SolverSettings& s);
 
 /// What every shot needs: visibility (from the plan), shooter samples, the near-field rule.
-solver::BackendOptions backend_options(const scene::SolverSettings& s, const solver::EffectPlan& plan);
+solver::BackendOptions backend_options(const scene::SolverSettings& s,
+                                       const solver::EffectPlan& plan);
 
 /// The whole solve: convergence, transport, refinement, overshooting and backend_options.
 solver::SolveOptions solve_options(const scene::SolverSettings& s, const solver::EffectPlan& plan);

@@ -30,7 +30,8 @@ Observables observe(const Prepared& p, const solver::Solution& s) {
             largest = std::max(largest, std::abs(x));
             sum += std::abs(x);
         }
-        const double f = floor == Floor::largest ? largest : sum / double(std::max<std::size_t>(v.size(), 1));
+        const double f =
+            floor == Floor::largest ? largest : sum / double(std::max<std::size_t>(v.size(), 1));
         for (double x : v) {
             o.values.push_back(x);
             o.scales.push_back(std::max(std::abs(x), f));
@@ -101,8 +102,8 @@ void against_expectations(const Prepared& p, const solver::Solution& s, report::
     for (const CheckResult& r : checks) {
         if (r.closure) continue;
         const double zero_scale = r.abs_tol > 0.0 && r.rel_tol > 0.0 ? r.abs_tol / r.rel_tol
-                                  : scale > 0.0                     ? scale
-                                                                    : 1.0;
+                                  : scale > 0.0                      ? scale
+                                                                     : 1.0;
         st.add(r.expected != 0.0 ? std::abs(r.got - r.expected) / std::abs(r.expected)
                                  : std::abs(r.got) / zero_scale);
     }
@@ -110,9 +111,9 @@ void against_expectations(const Prepared& p, const solver::Solution& s, report::
 }
 
 std::size_t value_checks(const scene::Case& c) {
-    return static_cast<std::size_t>(std::count_if(c.expects.begin(), c.expects.end(), [](const auto& e) {
-        return e.target != scene::Expect::Target::energy_balance;
-    }));
+    return static_cast<std::size_t>(std::count_if(
+        c.expects.begin(), c.expects.end(),
+        [](const auto& e) { return e.target != scene::Expect::Target::energy_balance; }));
 }
 
 }  // namespace
@@ -141,15 +142,17 @@ Sweep run_sweep(const std::string& path, const RunOptions& options,
     RunOptions base_options = options;
     const bool quality_given = std::any_of(options.overrides.begin(), options.overrides.end(),
                                            [](const auto& o) { return o.key == "solver.quality"; });
-    if (!quality_given) base_options.overrides.insert(base_options.overrides.begin(), {"solver.quality", "normal"});
+    if (!quality_given)
+        base_options.overrides.insert(base_options.overrides.begin(), {"solver.quality", "normal"});
     const scene::Case base = scene::load_case(path, base_options.overrides);
     const bool with_expect = value_checks(base) > 0;
 
     Sweep sweep;
     sweep.name = base.name;
     sweep.title = fmt::format("{}: accuracy against time", base.name);
-    sweep.against = with_expect ? fmt::format("the case's [[expect]] values ({} checks)", value_checks(base))
-                                : std::string("the reference run");
+    sweep.against =
+        with_expect ? fmt::format("the case's [[expect]] values ({} checks)", value_checks(base))
+                    : std::string("the reference run");
     std::vector<Observables> observed;
     for (const SweepRung& rung : sweep_ladder(!with_expect)) {
         RunOptions o = base_options;
@@ -168,7 +171,8 @@ Sweep run_sweep(const std::string& path, const RunOptions& options,
         Prepared p = prepare(path, o);
         if (sweep.rows.empty()) {
             sweep.warnings = p.c.warnings;
-            sweep.warnings.insert(sweep.warnings.end(), p.mesh.warnings.begin(), p.mesh.warnings.end());
+            sweep.warnings.insert(sweep.warnings.end(), p.mesh.warnings.begin(),
+                                  p.mesh.warnings.end());
         }
         report::RunInfo info;
         const solver::Solution s = run(p, o, info);

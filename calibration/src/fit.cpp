@@ -202,7 +202,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
     const scene::Fit& fit = *c.fit;
     Eigen::VectorXd rho(static_cast<Eigen::Index>(t.material.size()));
     for (std::size_t p = 0; p < t.material.size(); ++p) {
-        rho[static_cast<Eigen::Index>(p)] = c.materials[static_cast<std::size_t>(t.material[p])].reflectance;
+        rho[static_cast<Eigen::Index>(p)] =
+            c.materials[static_cast<std::size_t>(t.material[p])].reflectance;
     }
     std::vector<int> candidates;
     for (const std::string& name : fit.materials) candidates.push_back(c.find_material(name));
@@ -212,7 +213,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
     // Sensitivity at the initial values: a material no reading responds to is not fitted.
     Model probe(t, rho, candidates);
     std::vector<double> initial;
-    for (int k : candidates) initial.push_back(c.materials[static_cast<std::size_t>(k)].reflectance);
+    for (int k : candidates)
+        initial.push_back(c.materials[static_cast<std::size_t>(k)].reflectance);
     probe.evaluate(initial);
     std::vector<int> free;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
@@ -226,7 +228,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
             const double d = std::abs(probe.J()(s, static_cast<Eigen::Index>(k)));
             worst = std::max(worst, d);
             // Across the whole bounds the reading would move by more than 0.5 %.
-            sensitive |= d * (fit.bound_hi - fit.bound_lo) > 0.005 * std::max(1.0, std::abs(measured[static_cast<std::size_t>(s)]));
+            sensitive |= d * (fit.bound_hi - fit.bound_lo) >
+                         0.005 * std::max(1.0, std::abs(measured[static_cast<std::size_t>(s)]));
         }
         fm.sensitivity = worst;
         fm.fitted = sensitive;
@@ -241,7 +244,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
         out.materials.push_back(fm);
     }
     for (std::size_t s = 0; s < sensors.size(); ++s) {
-        out.sensors.push_back({sensors[s].name, measured[s], probe.s()[static_cast<Eigen::Index>(s)], 0.0});
+        out.sensors.push_back(
+            {sensors[s].name, measured[s], probe.s()[static_cast<Eigen::Index>(s)], 0.0});
     }
 
     std::vector<double> params;
@@ -254,9 +258,10 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
         std::vector<double*> blocks;
         for (double& p : params) blocks.push_back(&p);
         for (std::size_t s = 0; s < sensors.size(); ++s) {
-            ceres::LossFunction* loss = fit.loss == "huber"
-                                            ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(fit.loss_scale_lux))
-                                            : nullptr;
+            ceres::LossFunction* loss =
+                fit.loss == "huber"
+                    ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(fit.loss_scale_lux))
+                    : nullptr;
             problem.AddResidualBlock(new SensorResidual(model, static_cast<int>(s), measured[s],
                                                         static_cast<int>(free.size())),
                                      loss, blocks);
@@ -280,7 +285,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
         // Covariance of the unit-sigma problem, scaled by the residual variance.
         model.evaluate(params);
         std::vector<double> r;
-        for (std::size_t s = 0; s < sensors.size(); ++s) r.push_back(model.s()[static_cast<Eigen::Index>(s)] - measured[s]);
+        for (std::size_t s = 0; s < sensors.size(); ++s)
+            r.push_back(model.s()[static_cast<Eigen::Index>(s)] - measured[s]);
         const double dof = std::max<double>(1.0, double(sensors.size()) - double(free.size()));
         double ss = 0.0;
         for (double x : r) ss += x * x;
@@ -299,7 +305,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
         if (cov.Compute(pairs, &problem)) {
             std::vector<std::vector<double>> cv(K, std::vector<double>(K, 0.0));
             for (std::size_t a = 0; a < K; ++a) {
-                for (std::size_t b = 0; b < K; ++b) cov.GetCovarianceBlock(blocks[a], blocks[b], &cv[a][b]);
+                for (std::size_t b = 0; b < K; ++b)
+                    cov.GetCovarianceBlock(blocks[a], blocks[b], &cv[a][b]);
             }
             for (std::size_t a = 0; a < K; ++a) var[a] = cv[a][a] * sigma2;
             for (std::size_t a = 0; a < K; ++a) {
@@ -324,7 +331,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
                         "sensors cannot tell them apart well; their sum is better known than "
                         "either",
                         c.materials[static_cast<std::size_t>(free[a])].name,
-                        c.materials[static_cast<std::size_t>(free[b])].name, out.correlation[a][b]));
+                        c.materials[static_cast<std::size_t>(free[b])].name,
+                        out.correlation[a][b]));
                 }
             }
         }
@@ -332,7 +340,8 @@ FitResult fit_reflectances(const scene::Case& c, const std::vector<scene::Sensor
     std::vector<double> before, after;
     model.evaluate(params);
     for (std::size_t s = 0; s < sensors.size(); ++s) {
-        out.sensors[s].fitted_lux = free.empty() ? out.sensors[s].initial_lux : model.s()[static_cast<Eigen::Index>(s)];
+        out.sensors[s].fitted_lux =
+            free.empty() ? out.sensors[s].initial_lux : model.s()[static_cast<Eigen::Index>(s)];
         before.push_back(out.sensors[s].initial_lux - measured[s]);
         after.push_back(out.sensors[s].fitted_lux - measured[s]);
     }
@@ -356,9 +365,10 @@ std::vector<scene::Sensor> read_measurements(const std::string& path) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
         if (n == 1) {
             if (line != "name,x,y,z,nx,ny,nz,lux") {
-                throw scene::InputError({path, 1, 1}, fmt::format("the header must be "
-                                                                 "'name,x,y,z,nx,ny,nz,lux', got '{}'",
-                                                                 line));
+                throw scene::InputError({path, 1, 1},
+                                        fmt::format("the header must be "
+                                                    "'name,x,y,z,nx,ny,nz,lux', got '{}'",
+                                                    line));
             }
             continue;
         }
@@ -369,8 +379,8 @@ std::vector<scene::Sensor> read_measurements(const std::string& path) {
         while (std::getline(ss, cell, ',')) f.push_back(cell);
         if (f.size() != 8) {
             throw scene::InputError({path, n, 1}, fmt::format("expected 8 fields "
-                                                             "(name,x,y,z,nx,ny,nz,lux), got {}",
-                                                             f.size()));
+                                                              "(name,x,y,z,nx,ny,nz,lux), got {}",
+                                                              f.size()));
         }
         scene::Sensor s;
         s.name = f[0];
@@ -384,8 +394,9 @@ std::vector<scene::Sensor> read_measurements(const std::string& path) {
                 used = 0;
             }
             if (used == 0 || !std::isfinite(v[k])) {
-                throw scene::InputError({path, n, 1}, fmt::format("field {} ('{}') is not a number",
-                                                                 k + 2, f[static_cast<std::size_t>(k + 1)]));
+                throw scene::InputError({path, n, 1},
+                                        fmt::format("field {} ('{}') is not a number", k + 2,
+                                                    f[static_cast<std::size_t>(k + 1)]));
             }
         }
         if (s.name.empty()) throw scene::InputError({path, n, 1}, "the sensor needs a name");

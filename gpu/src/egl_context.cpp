@@ -37,9 +37,13 @@ EGLContext try_context(EGLDisplay display, std::string& why) {
         }
         config = EGL_NO_CONFIG_KHR;
     }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                      4,
+                                      EGL_CONTEXT_MINOR_VERSION,
+                                      5,
                                       EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                      EGL_NONE};
     EGLContext ctx = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
     if (ctx == EGL_NO_CONTEXT) {
         why = fmt::format("no OpenGL 4.5 core context (0x{:x})", eglGetError());
@@ -83,7 +87,8 @@ EglContext::EglContext() {
         tried.push_back("EGL_EXT_platform_device: not available");
     }
     if (context_ == EGL_NO_CONTEXT && get_platform_display) {
-        display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        display_ =
+            get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         context_ = try_context(display_, why);
         if (context_ != EGL_NO_CONTEXT) {
             platform_ = "EGL surfaceless (Mesa)";

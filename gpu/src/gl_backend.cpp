@@ -53,7 +53,8 @@ void frame(const vec3& n, vec3& t, vec3& b) {
 }  // namespace
 
 template <class SetVirtual>
-void GlBackend::run_receivers(GLuint clipping, GLuint front, GLuint virtual_program, SetVirtual&& set_virtual) {
+void GlBackend::run_receivers(GLuint clipping, GLuint front, GLuint virtual_program,
+                              SetVirtual&& set_virtual) {
     bind_common();
     for (const TexelRun& r : runs_) {
         const GLuint p = r.front ? front : clipping;
@@ -65,14 +66,17 @@ void GlBackend::run_receivers(GLuint clipping, GLuint front, GLuint virtual_prog
     if (virtuals_ > 0) {
         glUseProgram(virtual_program);
         set_virtual(virtual_program);
-        glUniform1ui(glGetUniformLocation(virtual_program, "u_count"), static_cast<GLuint>(virtuals_));
+        glUniform1ui(glGetUniformLocation(virtual_program, "u_count"),
+                     static_cast<GLuint>(virtuals_));
         dispatch(virtuals_);
     }
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT |
                     GL_TEXTURE_FETCH_BARRIER_BIT);  // patch_sums reads the flux as a texture
 }
 
-GlBackend::GlBackend(const GlOptions& options) : options_(options) { build_programs(); }
+GlBackend::GlBackend(const GlOptions& options) : options_(options) {
+    build_programs();
+}
 
 solver::ShotTally GlBackend::shoot_point(const solver::PointSource& src) {
     const vec3 eye(src.position);
@@ -107,9 +111,9 @@ std::pair<int, double> GlBackend::select_shooter() {
 
 solver::ShotTally GlBackend::shoot_patch(int patch, double overshoot_lm) {
     const mesh::Patch& s = m_->patches[static_cast<std::size_t>(patch)];
-    const double phi = (patch == static_cast<int>(last_.max_index) ? double(last_.max_flux)
-                                                                   : patch_flux(patch)) +
-                       overshoot_lm;
+    const double phi =
+        (patch == static_cast<int>(last_.max_index) ? double(last_.max_flux) : patch_flux(patch)) +
+        overshoot_lm;
     const vec3 n(s.normal);
     vec3 t, b;
     frame(n, t, b);
@@ -122,8 +126,10 @@ solver::ShotTally GlBackend::shoot_patch(int patch, double overshoot_lm) {
     for (const GLuint p : {receive_front_.get(), receive_patch_.get()}) {
         glUseProgram(p);
         set_shooter_uniforms(p, eye, t, b, n, &s, dB);
-        glUniform1ui(glGetUniformLocation(p, "u_shooter_first"), static_cast<GLuint>(s.first_texel));
-        glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), static_cast<GLuint>(s.texel_count));
+        glUniform1ui(glGetUniformLocation(p, "u_shooter_first"),
+                     static_cast<GLuint>(s.first_texel));
+        glUniform1ui(glGetUniformLocation(p, "u_shooter_count"),
+                     static_cast<GLuint>(s.texel_count));
         glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
     }
     set_receiving_runs(patch);
@@ -135,7 +141,8 @@ solver::ShotTally GlBackend::shoot_patch(int patch, double overshoot_lm) {
 
 void GlBackend::read_patch_unshot(std::vector<double>& flux) {
     std::vector<float> s(4 * std::max<std::size_t>(patches_, 1));
-    glGetNamedBufferSubData(sums_buf_.get(), 0, static_cast<GLsizeiptr>(s.size() * sizeof(float)), s.data());
+    glGetNamedBufferSubData(sums_buf_.get(), 0, static_cast<GLsizeiptr>(s.size() * sizeof(float)),
+                            s.data());
     flux.resize(patches_);
     for (std::size_t p = 0; p < patches_; ++p) flux[p] = double(s[4 * p]);
     check_gl("read_patch_unshot");
@@ -143,13 +150,13 @@ void GlBackend::read_patch_unshot(std::vector<double>& flux) {
 
 void GlBackend::read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) {
     std::vector<float> h(std::size_t(atlas_w_) * std::size_t(atlas_h_));
-    glGetTextureImage(atlas_tex_.get(), 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(h.size() * sizeof(float)),
-                      h.data());
+    glGetTextureImage(atlas_tex_.get(), 0, GL_RED, GL_FLOAT,
+                      static_cast<GLsizei>(h.size() * sizeof(float)), h.data());
     texel_H.resize(texels_);
     for (std::size_t t = 0; t < texels_; ++t) texel_H[t] = double(h[atlas_index(t)]);
     std::vector<float> v(std::max<std::size_t>(virtuals_, 1));
-    glGetNamedBufferSubData(virtual_H_buf_.get(), 0, static_cast<GLsizeiptr>(v.size() * sizeof(float)),
-                            v.data());
+    glGetNamedBufferSubData(virtual_H_buf_.get(), 0,
+                            static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data());
     virtual_H.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(virtuals_));
     check_gl("read_irradiance");
 }
@@ -163,7 +170,8 @@ void GlBackend::set_receiving_runs(int shooter) {
         const mesh::Patch& r = m.patches[p];
         if (r.texel_count == 0) continue;
         bool facing = false;  // some texel of r in front of the shooter's plane
-        for (const dvec3& c : patch_corners_[p]) facing = facing || glm::dot(c - s.centroid, s.normal) > 0.0;
+        for (const dvec3& c : patch_corners_[p])
+            facing = facing || glm::dot(c - s.centroid, s.normal) > 0.0;
         // The shooter's corners against r's plane (its region's), beyond float rounding.
         const dvec3& normal = m.regions[static_cast<std::size_t>(r.region)].normal;
         int above = 0, below = 0;
@@ -180,7 +188,8 @@ void GlBackend::set_receiving_runs(int shooter) {
             continue;
         }
         const bool front = int(p) != shooter && above == 3;
-        const std::size_t first = std::size_t(r.first_texel), end = first + std::size_t(r.texel_count);
+        const std::size_t first = std::size_t(r.first_texel),
+                          end = first + std::size_t(r.texel_count);
         if (!runs_.empty() && runs_.back().end == first && runs_.back().front == front) {
             runs_.back().end = end;
         } else {
@@ -194,18 +203,20 @@ void GlBackend::set_receiving_runs(int shooter) {
 }
 
 void GlBackend::build_programs() {
-    project_ = link("project", {compile(GL_VERTEX_SHADER, "project.vert", "", shaders::project_vert),
-                                compile(GL_TESS_CONTROL_SHADER, "project.tesc", "", shaders::project_tesc),
-                                compile(GL_TESS_EVALUATION_SHADER, "project.tese", "", shaders::project_tese),
-                                compile(GL_FRAGMENT_SHADER, "project.frag", "", shaders::project_frag)});
+    project_ = link("project",
+                    {compile(GL_VERTEX_SHADER, "project.vert", "", shaders::project_vert),
+                     compile(GL_TESS_CONTROL_SHADER, "project.tesc", "", shaders::project_tesc),
+                     compile(GL_TESS_EVALUATION_SHADER, "project.tese", "", shaders::project_tese),
+                     compile(GL_FRAGMENT_SHADER, "project.frag", "", shaders::project_frag)});
     // One program per kind of shooter and of receiver (receive.comp says why).
-    const std::string tables = "#define TABLES 1\n",
-                      point = "#define POINT_SHOT 1\n",
+    const std::string tables = "#define TABLES 1\n", point = "#define POINT_SHOT 1\n",
                       virtuals = "#define VIRTUAL 1\n";
     receive_patch_ = compute_program("receive.comp (patch shot)", shaders::receive_comp, tables);
-    receive_front_ = compute_program("receive.comp (patch shot, shooter in front)", shaders::receive_comp,
-                                     tables + "#define SHOOTER_IN_FRONT 1\n");
-    receive_point_ = compute_program("receive.comp (point shot)", shaders::receive_comp, tables + point);
+    receive_front_ =
+        compute_program("receive.comp (patch shot, shooter in front)", shaders::receive_comp,
+                        tables + "#define SHOOTER_IN_FRONT 1\n");
+    receive_point_ =
+        compute_program("receive.comp (point shot)", shaders::receive_comp, tables + point);
     virtual_patch_ = compute_program("receive.comp (virtual, patch shot)", shaders::receive_comp,
                                      tables + virtuals);
     virtual_point_ = compute_program("receive.comp (virtual, point shot)", shaders::receive_comp,
@@ -220,7 +231,9 @@ void GlBackend::begin_shot() {
     mark(0);
 }
 
-void GlBackend::mark(int k) { glQueryCounter(queries_[static_cast<std::size_t>(k)].get(), GL_TIMESTAMP); }
+void GlBackend::mark(int k) {
+    glQueryCounter(queries_[static_cast<std::size_t>(k)].get(), GL_TIMESTAMP);
+}
 
 void GlBackend::project(int k, const vec3& eye, const vec3& t, const vec3& b, const vec3& n) {
     const int res = options_.item_buffer_size;
@@ -260,8 +273,8 @@ void GlBackend::set_source_uniforms(GLuint p, const solver::PointSource& src) {
     glUniform1f(glGetUniformLocation(p, "u_scale"), float(src.intensity_scale));
 }
 
-void GlBackend::set_shooter_uniforms(GLuint p, const vec3& eye, const vec3& t, const vec3& b, const vec3& n,
-                                     const mesh::Patch* s, float dB) {
+void GlBackend::set_shooter_uniforms(GLuint p, const vec3& eye, const vec3& t, const vec3& b,
+                                     const vec3& n, const mesh::Patch* s, float dB) {
     glUniform1i(glGetUniformLocation(p, "u_shadows"), opt_.shadows ? 1 : 0);
     glUniform3fv(glGetUniformLocation(p, "u_eye"), 1, &eye.x);
     glUniform3fv(glGetUniformLocation(p, "u_t"), 1, &t.x);
@@ -281,7 +294,9 @@ void GlBackend::set_shooter_uniforms(GLuint p, const vec3& eye, const vec3& t, c
         // Pair culling: the shooter's row of the exchange table, where there is one.
         const bool culling = !exchange_->bits().empty();
         glUniform1ui(glGetUniformLocation(p, "u_exchange_row"),
-                     culling ? static_cast<GLuint>(std::size_t(s->region) * exchange_->words_per_row()) : 0u);
+                     culling
+                         ? static_cast<GLuint>(std::size_t(s->region) * exchange_->words_per_row())
+                         : 0u);
         glUniform1i(glGetUniformLocation(p, "u_exchange_on"), culling ? 1 : 0);
     }
 }
@@ -309,7 +324,8 @@ void GlBackend::bind_common() {
 void GlBackend::reduce() {
     bind_common();
     glUseProgram(patch_sums_.get());
-    glUniform1ui(glGetUniformLocation(patch_sums_.get(), "u_patches"), static_cast<GLuint>(patches_));
+    glUniform1ui(glGetUniformLocation(patch_sums_.get(), "u_patches"),
+                 static_cast<GLuint>(patches_));
     dispatch(patches_);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     glUseProgram(reduce_.get());
@@ -322,7 +338,8 @@ void GlBackend::reduce() {
 solver::ShotTally GlBackend::finish_shot(double shot_lm) {
     reduce();
     GLuint64 t[3] = {0, 0, 0};
-    for (std::size_t k = 0; k < 3; ++k) glGetQueryObjectui64v(queries_[k].get(), GL_QUERY_RESULT, &t[k]);
+    for (std::size_t k = 0; k < 3; ++k)
+        glGetQueryObjectui64v(queries_[k].get(), GL_QUERY_RESULT, &t[k]);
     times_.projection += double(t[1] - t[0]) * 1e-9;
     times_.form_factor += double(t[2] - t[1]) * 1e-9;
     solver::ShotTally tally;
@@ -335,8 +352,8 @@ solver::ShotTally GlBackend::finish_shot(double shot_lm) {
 
 double GlBackend::patch_flux(int patch) {
     float s[4];
-    glGetNamedBufferSubData(sums_buf_.get(), static_cast<GLintptr>(patch) * 4 * sizeof(float), 4 * sizeof(float),
-                            s);
+    glGetNamedBufferSubData(sums_buf_.get(), static_cast<GLintptr>(patch) * 4 * sizeof(float),
+                            4 * sizeof(float), s);
     return double(s[0]);
 }
 
@@ -348,8 +365,8 @@ class OwningGlBackend final : public solver::ShootingBackend {
 public:
     explicit OwningGlBackend(const GlOptions& options)
         : context_(std::make_unique<EglContext>()), backend_(std::make_unique<GlBackend>(options)) {
-        backend_->set_device(fmt::format("{} ({}, {})", gl_string(GL_RENDERER), gl_string(GL_VERSION),
-                                         context_->platform()));
+        backend_->set_device(fmt::format("{} ({}, {})", gl_string(GL_RENDERER),
+                                         gl_string(GL_VERSION), context_->platform()));
     }
     ~OwningGlBackend() override { backend_.reset(); }
     OwningGlBackend(const OwningGlBackend&) = delete;
@@ -361,7 +378,9 @@ public:
                 const solver::BackendOptions& o) override {
         backend_->upload(m, r, b, o);
     }
-    solver::ShotTally shoot_point(const solver::PointSource& s) override { return backend_->shoot_point(s); }
+    solver::ShotTally shoot_point(const solver::PointSource& s) override {
+        return backend_->shoot_point(s);
+    }
     std::pair<int, double> select_shooter() override { return backend_->select_shooter(); }
     solver::ShotTally shoot_patch(int p, double overshoot_lm) override {
         return backend_->shoot_patch(p, overshoot_lm);
@@ -372,7 +391,9 @@ public:
                  const std::vector<std::int32_t>& old_of) override {
         backend_->repatch(m, b, old_of);
     }
-    void read_patch_unshot(std::vector<double>& flux) override { backend_->read_patch_unshot(flux); }
+    void read_patch_unshot(std::vector<double>& flux) override {
+        backend_->read_patch_unshot(flux);
+    }
     void read_irradiance(std::vector<double>& h, std::vector<double>& v) override {
         backend_->read_irradiance(h, v);
     }
@@ -405,12 +426,15 @@ std::vector<glm::vec4> evaluate_kernels(const std::vector<KernelProbe>& probes) 
         in[20 * k + 19] = p.near_factor;
     }
     const GlBuffer input = create_buffer(), output = create_buffer();
-    glNamedBufferStorage(input.get(), static_cast<GLsizeiptr>(in.size() * sizeof(float)), in.data(), 0);
+    glNamedBufferStorage(input.get(), static_cast<GLsizeiptr>(in.size() * sizeof(float)), in.data(),
+                         0);
     std::vector<glm::vec4> out(2 * probes.size());
-    glNamedBufferStorage(output.get(), static_cast<GLsizeiptr>(std::max<std::size_t>(out.size(), 1) * 16),
+    glNamedBufferStorage(output.get(),
+                         static_cast<GLsizeiptr>(std::max<std::size_t>(out.size(), 1) * 16),
                          nullptr, GL_DYNAMIC_STORAGE_BIT);
     glUseProgram(program.get());
-    glUniform1ui(glGetUniformLocation(program.get(), "u_count"), static_cast<GLuint>(probes.size()));
+    glUniform1ui(glGetUniformLocation(program.get(), "u_count"),
+                 static_cast<GLuint>(probes.size()));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, input.get());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, output.get());
     glDispatchCompute(static_cast<GLuint>((probes.size() + 63) / 64), 1, 1);

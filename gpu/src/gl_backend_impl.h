@@ -29,7 +29,7 @@ struct GpuTexel {
 struct GpuChart {
     float origin[3], radius;
     float du[3];
-    std::uint32_t corner;       ///< its atlas corner, x | y << 16
+    std::uint32_t corner;  ///< its atlas corner, x | y << 16
     float dv[3];
     std::uint32_t region_back;  ///< its region, and bit 31 set for a back side
     float normal[3], rho;
@@ -106,14 +106,17 @@ private:
     void begin_shot();
     void mark(int k);
     /// Renders the scene stereographically from `eye` into item buffer k.
-    void project(int k, const glm::vec3& eye, const glm::vec3& t, const glm::vec3& b, const glm::vec3& n);
+    void project(int k, const glm::vec3& eye, const glm::vec3& t, const glm::vec3& b,
+                 const glm::vec3& n);
     void set_source_uniforms(GLuint p, const solver::PointSource& src);
-    void set_shooter_uniforms(GLuint p, const glm::vec3& eye, const glm::vec3& t, const glm::vec3& b,
-                              const glm::vec3& n, const mesh::Patch* s, float dB);
+    void set_shooter_uniforms(GLuint p, const glm::vec3& eye, const glm::vec3& t,
+                              const glm::vec3& b, const glm::vec3& n, const mesh::Patch* s,
+                              float dB);
     /// Runs the texel programs (their uniforms set) over the texels of runs_, one dispatch per
     /// run (`front` for the runs marked so), then the virtual receivers.
     template <class SetVirtual>
-    void run_receivers(GLuint clipping, GLuint front, GLuint virtual_program, SetVirtual&& set_virtual);
+    void run_receivers(GLuint clipping, GLuint front, GLuint virtual_program,
+                       SetVirtual&& set_virtual);
     /// What the receiving and summing passes read and write (the projection binds its own).
     void bind_common();
     /// Per-patch sums and the reduction; reads the 32-byte result back.
@@ -136,19 +139,19 @@ private:
     std::vector<std::pair<int, int>> chart_corner_;
     std::shared_ptr<const solver::ExchangeTable> exchange_;
     std::vector<std::array<glm::dvec3, 4>> patch_corners_;  ///< upload_patches()
-    std::vector<TexelRun> runs_;                             ///< set_receiving_runs()
+    std::vector<TexelRun> runs_;                            ///< set_receiving_runs()
     GLsizei occluder_vertices_ = 0;
     GpuResult last_{};
     solver::StageTimes times_;
 
     // The GL objects, freed with the backend (its owner keeps the context current till then).
     // Built once:
-    GlProgram project_, receive_patch_, receive_front_, receive_point_, virtual_patch_, virtual_point_,
-        patch_sums_, reduce_;
+    GlProgram project_, receive_patch_, receive_front_, receive_point_, virtual_patch_,
+        virtual_point_, patch_sums_, reduce_;
     std::array<GlQuery, 3> queries_;
     // Per scene (upload()); the buffer textures, views of the buffers, follow them:
-    GlBuffer charts_buf_, flux_buf_, virtual_H_buf_, virtuals_buf_, seen_buf_, result_buf_, vbo_, ids_vbo_,
-        table_buf_, exchange_buf_;
+    GlBuffer charts_buf_, flux_buf_, virtual_H_buf_, virtuals_buf_, seen_buf_, result_buf_, vbo_,
+        ids_vbo_, table_buf_, exchange_buf_;
     GlTexture charts_tbo_, seen_tbo_, exchange_tbo_, flux_tbo_;
     GlTexture atlas_tex_;
     std::array<GlTexture, 2> item_, depth_;

@@ -41,14 +41,30 @@ private:
 };
 
 namespace gl_delete {
-inline void buffer(GLuint id) { glDeleteBuffers(1, &id); }
-inline void texture(GLuint id) { glDeleteTextures(1, &id); }
-inline void framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
-inline void renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
-inline void vertex_array(GLuint id) { glDeleteVertexArrays(1, &id); }
-inline void query(GLuint id) { glDeleteQueries(1, &id); }
-inline void shader(GLuint id) { glDeleteShader(id); }
-inline void program(GLuint id) { glDeleteProgram(id); }
+inline void buffer(GLuint id) {
+    glDeleteBuffers(1, &id);
+}
+inline void texture(GLuint id) {
+    glDeleteTextures(1, &id);
+}
+inline void framebuffer(GLuint id) {
+    glDeleteFramebuffers(1, &id);
+}
+inline void renderbuffer(GLuint id) {
+    glDeleteRenderbuffers(1, &id);
+}
+inline void vertex_array(GLuint id) {
+    glDeleteVertexArrays(1, &id);
+}
+inline void query(GLuint id) {
+    glDeleteQueries(1, &id);
+}
+inline void shader(GLuint id) {
+    glDeleteShader(id);
+}
+inline void program(GLuint id) {
+    glDeleteProgram(id);
+}
 }  // namespace gl_delete
 
 using GlBuffer = GlObject<gl_delete::buffer>;

@@ -17,7 +17,8 @@ namespace {
 
 using glm::dvec3;
 
-constexpr std::uint32_t kBit31 = 0x80000000u;  ///< a flag beside a chart or region index (an int >= 0)
+constexpr std::uint32_t kBit31 =
+    0x80000000u;  ///< a flag beside a chart or region index (an int >= 0)
 
 /// u as a float whose floor is the cell index i, where u lies in [i, i + 1]: the receiving
 /// passes find a texel's cell from its centroid, and a centroid within a rounding of the
@@ -47,9 +48,10 @@ GlTexture buffer_texture(const GlBuffer& b, GLenum format, std::size_t texels) {
     GLint max_texels = 0;
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texels);
     if (texels > static_cast<std::size_t>(max_texels)) {
-        throw GlError(fmt::format("a table of {} entries exceeds this GL's buffer-texture limit "
-                                  "of {}; raise texel_size_m or use --backend cpu",
-                                  texels, max_texels));
+        throw GlError(
+            fmt::format("a table of {} entries exceeds this GL's buffer-texture limit "
+                        "of {}; raise texel_size_m or use --backend cpu",
+                        texels, max_texels));
     }
     GlTexture t = create_texture(GL_TEXTURE_BUFFER);
     glTextureBuffer(t.get(), format, b.get());
@@ -96,7 +98,8 @@ void GlBackend::upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r
         // two-sided surface is drawn (mesh/ puts the front right before the back).
         const int drawn = r.back ? ch.region - 1 : ch.region;
         EXITANCE_CHECK(!r.back || m.regions[static_cast<std::size_t>(drawn)].name == r.name,
-                       fmt::format("back region {} ('{}') does not follow its front region", ch.region, r.name));
+                       fmt::format("back region {} ('{}') does not follow its front region",
+                                   ch.region, r.name));
         g.region_back = static_cast<std::uint32_t>(ch.region) | (drawn != ch.region ? kBit31 : 0u);
     }
     pack_charts(m, charts);
@@ -123,13 +126,15 @@ void GlBackend::upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r
     seen_buf_ = buffer(nullptr, (regions_ + 1) * sizeof(std::uint32_t));
     exchange_ = solver::ExchangeTable::share(m, opt_.pair_culling, opt_.exchange);
     const std::uint32_t unused = 0u;  // bound but not read when u_exchange_on is 0
-    exchange_buf_ = exchange_->bits().empty()
-                        ? buffer(&unused, sizeof unused)
-                        : buffer(exchange_->bits().data(), exchange_->bits().size() * sizeof(std::uint32_t));
+    exchange_buf_ =
+        exchange_->bits().empty()
+            ? buffer(&unused, sizeof unused)
+            : buffer(exchange_->bits().data(), exchange_->bits().size() * sizeof(std::uint32_t));
     charts_tbo_ = buffer_texture(charts_buf_, GL_RGBA32UI, 4 * charts.size());
     flux_tbo_ = buffer_texture(flux_buf_, GL_R32F, std::max<std::size_t>(texels_, 1));
     seen_tbo_ = buffer_texture(seen_buf_, GL_R32UI, regions_ + 1);
-    exchange_tbo_ = buffer_texture(exchange_buf_, GL_R32UI, std::max<std::size_t>(exchange_->bits().size(), 1));
+    exchange_tbo_ =
+        buffer_texture(exchange_buf_, GL_R32UI, std::max<std::size_t>(exchange_->bits().size(), 1));
     result_buf_ = buffer(nullptr, sizeof(GpuResult));
     const float no_table[2] = {0.0f, 0.0f};
     table_buf_ = buffer(no_table, sizeof no_table);
@@ -148,8 +153,9 @@ void GlBackend::upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r
 
 /// The atlases hold texels by chart cell and the occluders stay (mesh::repatch keeps them), so
 /// regrouping texels into new patches only replaces the per-texel table and the patch ranges.
-void GlBackend::repatch(const mesh::SceneMesh& m, const solver::Band& /*band: per chart, unchanged*/,
-                        const std::vector<std::int32_t>& /*old_of: the atlases need no permutation*/) {
+void GlBackend::repatch(
+    const mesh::SceneMesh& m, const solver::Band& /*band: per chart, unchanged*/,
+    const std::vector<std::int32_t>& /*old_of: the atlases need no permutation*/) {
     m_ = &m;
     upload_patches(m);
     reduce();
@@ -174,19 +180,22 @@ void GlBackend::upload_patches(const mesh::SceneMesh& m) {
         const int chart = m.regions[static_cast<std::size_t>(pa.region)].chart;
         double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
         for (std::size_t t = std::size_t(pa.first_texel); t < next; ++t) {
-            EXITANCE_CHECK(m.texels.region[t] == pa.region,  // patch_sums.comp takes one region per patch
-                           fmt::format("texel {} lies in region {}, outside its patch {}'s region {}", t,
-                                       m.texels.region[t], p, pa.region));
+            EXITANCE_CHECK(
+                m.texels.region[t] == pa.region,  // patch_sums.comp takes one region per patch
+                fmt::format("texel {} lies in region {}, outside its patch {}'s region {}", t,
+                            m.texels.region[t], p, pa.region));
             double u = 0.0, v = 0.0;  // the centroid in chart cell units
             solver::chart_coords(m, pa.region, m.texels.position[t], u, v);
             u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-            texels[t] = {in_cell(u, m.texels.i[t]), in_cell(v, m.texels.j[t]), float(m.texels.area_m2[t]),
-                         static_cast<std::uint32_t>(chart) | (mesh::whole_cell(m, t) ? kBit31 : 0u)};
+            texels[t] = {
+                in_cell(u, m.texels.i[t]), in_cell(v, m.texels.j[t]), float(m.texels.area_m2[t]),
+                static_cast<std::uint32_t>(chart) | (mesh::whole_cell(m, t) ? kBit31 : 0u)};
         }
         const mesh::Chart& ch = m.charts[static_cast<std::size_t>(chart)];
         if (pa.texel_count > 0) {
-            patch_corners_[p] = {ch.origin + u0 * ch.du + v0 * ch.dv, ch.origin + u1 * ch.du + v0 * ch.dv,
-                                 ch.origin + u0 * ch.du + v1 * ch.dv, ch.origin + u1 * ch.du + v1 * ch.dv};
+            patch_corners_[p] = {
+                ch.origin + u0 * ch.du + v0 * ch.dv, ch.origin + u1 * ch.du + v0 * ch.dv,
+                ch.origin + u0 * ch.du + v1 * ch.dv, ch.origin + u1 * ch.du + v1 * ch.dv};
         }
     }
     EXITANCE_CHECK(next == texels_, fmt::format("the patches hold {} texels of {}", next, texels_));
@@ -231,9 +240,8 @@ void GlBackend::pack_charts(const mesh::SceneMesh& m, std::vector<GpuChart>& cha
     for (const mesh::Chart& ch : m.charts) width = std::max(width, ch.nu);
     std::vector<std::size_t> order(m.charts.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return m.charts[a].nv > m.charts[b].nv;
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return m.charts[a].nv > m.charts[b].nv; });
     int x = 0, y = 0, row = 0;
     chart_corner_.assign(m.charts.size(), {0, 0});
     for (std::size_t k : order) {
@@ -251,9 +259,10 @@ void GlBackend::pack_charts(const mesh::SceneMesh& m, std::vector<GpuChart>& cha
     atlas_w_ = width;
     atlas_h_ = std::max(1, y + row);
     if (atlas_w_ > max_size || atlas_h_ > max_size) {
-        throw GlError(fmt::format("the texel atlas needs {} x {} texels, more than this GL's "
-                                  "{} per side; raise texel_size_m or use --backend cpu",
-                                  atlas_w_, atlas_h_, max_size));
+        throw GlError(
+            fmt::format("the texel atlas needs {} x {} texels, more than this GL's "
+                        "{} per side; raise texel_size_m or use --backend cpu",
+                        atlas_w_, atlas_h_, max_size));
     }
 }
 
@@ -297,8 +306,8 @@ void GlBackend::upload_table(const solver::PointSource& src) {
 
 GlBuffer GlBackend::buffer(const void* data, std::size_t bytes) {
     GlBuffer b = create_buffer();
-    glNamedBufferStorage(b.get(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)), nullptr,
-                         GL_DYNAMIC_STORAGE_BIT);
+    glNamedBufferStorage(b.get(), static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 16)),
+                         nullptr, GL_DYNAMIC_STORAGE_BIT);
     if (data && bytes > 0) glNamedBufferSubData(b.get(), 0, static_cast<GLsizeiptr>(bytes), data);
     return b;
 }

@@ -37,7 +37,9 @@ inline GlShader compile(GLenum stage, const std::string& name, const std::string
     glCompileShader(s.get());
     GLint ok = 0;
     glGetShaderiv(s.get(), GL_COMPILE_STATUS, &ok);
-    if (!ok) throw GlError(fmt::format("shader {} failed to compile:\n{}", name, info_log(s.get(), false)));
+    if (!ok)
+        throw GlError(
+            fmt::format("shader {} failed to compile:\n{}", name, info_log(s.get(), false)));
     return s;
 }
 
@@ -49,12 +51,14 @@ inline GlProgram link(const std::string& name, std::initializer_list<GlShader> s
     glLinkProgram(p.get());
     GLint ok = 0;
     glGetProgramiv(p.get(), GL_LINK_STATUS, &ok);
-    if (!ok) throw GlError(fmt::format("program {} failed to link:\n{}", name, info_log(p.get(), true)));
+    if (!ok)
+        throw GlError(fmt::format("program {} failed to link:\n{}", name, info_log(p.get(), true)));
     return p;
 }
 
 /// A program of one compute shader.
-inline GlProgram compute_program(const std::string& name, const char* body, const std::string& defines = "") {
+inline GlProgram compute_program(const std::string& name, const char* body,
+                                 const std::string& defines = "") {
     return link(name, {compile(GL_COMPUTE_SHADER, name, defines, body)});
 }
 

@@ -29,7 +29,8 @@ inline void close_narrowest_gaps(std::vector<TexelRun>& runs, std::size_t max_ru
     std::vector<std::size_t> gaps(runs.size() - 1);  // gap k lies before run k + 1
     for (std::size_t k = 0; k < gaps.size(); ++k) gaps[k] = k;
     const auto wider = [&](std::size_t a, std::size_t b) {
-        const std::size_t ga = runs[a + 1].first - runs[a].end, gb = runs[b + 1].first - runs[b].end;
+        const std::size_t ga = runs[a + 1].first - runs[a].end,
+                          gb = runs[b + 1].first - runs[b].end;
         return ga != gb ? ga > gb : a < b;
     };
     const auto keep = static_cast<std::ptrdiff_t>(max_runs - 1);

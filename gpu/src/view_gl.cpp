@@ -28,10 +28,12 @@ Atlas pack(const std::vector<solver::ChartImage>& charts, int max_size) {
     int widest = 1;
     for (const auto& c : charts) widest = std::max(widest, c.nu + 2);
     a.width = std::min(max_size, std::max(widest, 2048));
-    if (widest > max_size) throw GlError(fmt::format("a chart {} texels wide exceeds this GL's {}", widest, max_size));
+    if (widest > max_size)
+        throw GlError(fmt::format("a chart {} texels wide exceeds this GL's {}", widest, max_size));
     std::vector<std::size_t> order(charts.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return charts[x].nv > charts[y].nv; });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t x, std::size_t y) { return charts[x].nv > charts[y].nv; });
     int x = 0, y = 0, shelf = 0;
     for (std::size_t k : order) {
         const int w = charts[k].nu + 2, h = charts[k].nv + 2;
@@ -46,8 +48,9 @@ Atlas pack(const std::vector<solver::ChartImage>& charts, int max_size) {
     }
     a.height = std::max(1, y + shelf);
     if (a.height > max_size) {
-        throw GlError(fmt::format("the view atlas needs {} x {} texels, more than this GL's {} per side",
-                                  a.width, a.height, max_size));
+        throw GlError(
+            fmt::format("the view atlas needs {} x {} texels, more than this GL's {} per side",
+                        a.width, a.height, max_size));
     }
     return a;
 }
@@ -58,13 +61,15 @@ GlTexture atlas_texture(const std::vector<solver::ChartImage>& charts, const Atl
     for (std::size_t r = 0; r < charts.size(); ++r) {
         const solver::ChartImage& c = charts[r];
         for (int j = 0; j < c.nv + 2; ++j) {
-            std::copy_n(c.B.begin() + std::ptrdiff_t(j) * (c.nu + 2), c.nu + 2,
-                        texels.begin() + std::ptrdiff_t(atlas.at[r].y + j) * atlas.width + atlas.at[r].x);
+            std::copy_n(
+                c.B.begin() + std::ptrdiff_t(j) * (c.nu + 2), c.nu + 2,
+                texels.begin() + std::ptrdiff_t(atlas.at[r].y + j) * atlas.width + atlas.at[r].x);
         }
     }
     GlTexture tex = create_texture(GL_TEXTURE_2D);
     glTextureStorage2D(tex.get(), 1, GL_R32F, atlas.width, atlas.height);
-    glTextureSubImage2D(tex.get(), 0, 0, 0, atlas.width, atlas.height, GL_RED, GL_FLOAT, texels.data());
+    glTextureSubImage2D(tex.get(), 0, 0, 0, atlas.width, atlas.height, GL_RED, GL_FLOAT,
+                        texels.data());
     glTextureParameteri(tex.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTextureParameteri(tex.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTextureParameteri(tex.get(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -100,7 +105,9 @@ ViewMesh view_mesh(const mesh::SceneMesh& m, const Atlas& atlas) {
         const bool two = back >= 0;
         for (int q = 0; q < 3; ++q) {
             const glm::vec3 pf = occ.vertices[occ.indices[3 * tri + std::size_t(q)]];
-            Vertex v{{pf.x, pf.y, pf.z}, {0, 0}, {0, 0},
+            Vertex v{{pf.x, pf.y, pf.z},
+                     {0, 0},
+                     {0, 0},
                      {float(r.normal.x), float(r.normal.y), float(r.normal.z), two ? 1.0f : 0.0f}};
             atlas_xy(front, glm::dvec3(pf), v.front);
             if (two) atlas_xy(back, glm::dvec3(pf), v.back);
@@ -114,11 +121,14 @@ ViewMesh view_mesh(const mesh::SceneMesh& m, const Atlas& atlas) {
     out.vao = create_vertex_array();
     const GLuint vao = out.vao.get();
     glVertexArrayVertexBuffer(vao, 0, out.vbo.get(), 0, sizeof(Vertex));
-    const std::array<std::pair<int, std::size_t>, 4> attribs = {
-        {{3, offsetof(Vertex, pos)}, {2, offsetof(Vertex, front)}, {2, offsetof(Vertex, back)}, {4, offsetof(Vertex, plane)}}};
+    const std::array<std::pair<int, std::size_t>, 4> attribs = {{{3, offsetof(Vertex, pos)},
+                                                                 {2, offsetof(Vertex, front)},
+                                                                 {2, offsetof(Vertex, back)},
+                                                                 {4, offsetof(Vertex, plane)}}};
     for (GLuint a = 0; a < attribs.size(); ++a) {
         glEnableVertexArrayAttrib(vao, a);
-        glVertexArrayAttribFormat(vao, a, attribs[a].first, GL_FLOAT, GL_FALSE, GLuint(attribs[a].second));
+        glVertexArrayAttribFormat(vao, a, attribs[a].first, GL_FLOAT, GL_FALSE,
+                                  GLuint(attribs[a].second));
         glVertexArrayAttribBinding(vao, a, 0);
     }
     return out;
@@ -126,7 +136,8 @@ ViewMesh view_mesh(const mesh::SceneMesh& m, const Atlas& atlas) {
 
 /// One view drawn into a framebuffer of its own and read back, top row first.
 solver::ViewImage render_view(const scene::View& view, const mesh::SceneMesh& m, const Atlas& atlas,
-                              const GlTexture& atlas_tex, const ViewMesh& mesh, const GlProgram& program) {
+                              const GlTexture& atlas_tex, const ViewMesh& mesh,
+                              const GlProgram& program) {
     glm::dvec3 lo = m.bounds_min, hi = m.bounds_max;
     const double diag = std::max(1e-3, glm::length(hi - lo));
     const solver::Camera cam = solver::camera(view);
@@ -155,8 +166,10 @@ solver::ViewImage render_view(const scene::View& view, const mesh::SceneMesh& m,
     glDisable(GL_CULL_FACE);
     const GLuint p = program.get();
     glUseProgram(p);
-    glUniformMatrix4fv(glGetUniformLocation(p, "u_view_proj"), 1, GL_FALSE, glm::value_ptr(view_proj));
-    glUniform3f(glGetUniformLocation(p, "u_eye"), float(cam.eye.x), float(cam.eye.y), float(cam.eye.z));
+    glUniformMatrix4fv(glGetUniformLocation(p, "u_view_proj"), 1, GL_FALSE,
+                       glm::value_ptr(view_proj));
+    glUniform3f(glGetUniformLocation(p, "u_eye"), float(cam.eye.x), float(cam.eye.y),
+                float(cam.eye.z));
     glUniform2f(glGetUniformLocation(p, "u_atlas_size"), float(atlas.width), float(atlas.height));
     glUniform1i(glGetUniformLocation(p, "u_atlas"), 0);
     glBindTextureUnit(0, atlas_tex.get());
@@ -164,7 +177,8 @@ solver::ViewImage render_view(const scene::View& view, const mesh::SceneMesh& m,
     glDrawArrays(GL_TRIANGLES, 0, mesh.vertices);
 
     solver::ViewImage img{view.name, view.width, view.height,
-                          std::vector<float>(std::size_t(view.width) * std::size_t(view.height)), "gl"};
+                          std::vector<float>(std::size_t(view.width) * std::size_t(view.height)),
+                          "gl"};
     std::vector<float> rows(img.luminance.size());
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, view.width, view.height, GL_RED, GL_FLOAT, rows.data());
@@ -178,18 +192,21 @@ solver::ViewImage render_view(const scene::View& view, const mesh::SceneMesh& m,
 }
 
 /// Every view, drawn in the current context; the GL objects are gone when it returns.
-std::vector<solver::ViewImage> render_all(const std::vector<scene::View>& views, const mesh::SceneMesh& m,
+std::vector<solver::ViewImage> render_all(const std::vector<scene::View>& views,
+                                          const mesh::SceneMesh& m,
                                           const std::vector<solver::ChartImage>& charts) {
     GLint max_size = 0;
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
     const Atlas atlas = pack(charts, max_size);
     const GlTexture atlas_tex = atlas_texture(charts, atlas);
     const ViewMesh mesh = view_mesh(m, atlas);
-    const GlProgram program = link("view", {compile(GL_VERTEX_SHADER, "view.vert", "", shaders::view_vert),
-                                            compile(GL_FRAGMENT_SHADER, "view.frag", "", shaders::view_frag)});
+    const GlProgram program =
+        link("view", {compile(GL_VERTEX_SHADER, "view.vert", "", shaders::view_vert),
+                      compile(GL_FRAGMENT_SHADER, "view.frag", "", shaders::view_frag)});
     check_gl("view setup");
     std::vector<solver::ViewImage> out;
-    for (const scene::View& view : views) out.push_back(render_view(view, m, atlas, atlas_tex, mesh, program));
+    for (const scene::View& view : views)
+        out.push_back(render_view(view, m, atlas, atlas_tex, mesh, program));
     return out;
 }
 

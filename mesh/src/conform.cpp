@@ -25,7 +25,6 @@ SizeField size_field(const Face& f) {
     };
 }
 
-
 /// Squared distance from q to the nearest of the face's boundary segments.
 double boundary_distance2(const Face& f, const dvec2& q) {
     double best = std::numeric_limits<double>::max();

@@ -94,8 +94,8 @@ void warn_coplanar_overlaps(SceneMesh& m, double tol) {
             for (const auto& tb : fb.triangles) {
                 std::array<dvec2, 3> q = {fa.to2(fb.to3(tb[0])), fa.to2(fb.to3(tb[1])),
                                           fa.to2(fb.to3(tb[2]))};
-                const double orient = (q[1].x - q[0].x) * (q[2].y - q[0].y) -
-                                      (q[1].y - q[0].y) * (q[2].x - q[0].x);
+                const double orient =
+                    (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[1].y - q[0].y) * (q[2].x - q[0].x);
                 if (orient < 0.0) std::swap(q[1], q[2]);
                 for (const auto& ta : fa.triangles) {
                     poly.assign(q.begin(), q.end());

@@ -35,8 +35,14 @@ void add_box_faces(const scene::Surface& s, int surface, std::vector<FaceInput>&
     const dvec3 lo = s.box_min, hi = s.box_max;
     // Corners of each face, counter-clockwise seen from inside the box (the front).
     const std::array<std::array<dvec3, 4>, 6> quads = {{
-        {{{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z}}},  // floor
-        {{{lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}},  // ceiling
+        {{{lo.x, lo.y, lo.z},
+          {hi.x, lo.y, lo.z},
+          {hi.x, hi.y, lo.z},
+          {lo.x, hi.y, lo.z}}},  // floor
+        {{{lo.x, lo.y, hi.z},
+          {lo.x, hi.y, hi.z},
+          {hi.x, hi.y, hi.z},
+          {hi.x, lo.y, hi.z}}},  // ceiling
         {{{lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {lo.x, lo.y, hi.z}}},  // x-
         {{{hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}}},  // x+
         {{{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, lo.y, lo.z}}},  // y-

@@ -92,8 +92,8 @@ std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
             const double ot = t0 + 0.5 * ((t1 - t0) - (nv - 1) * step_t);
             for (int j = 0; j < nv; ++j) {
                 for (int i = 0; i < nu; ++i) {
-                    const glm::dvec3 on_face = r.origin + (os + i * step_s) * r.u +
-                                               (ot + j * step_t) * r.v;
+                    const glm::dvec3 on_face =
+                        r.origin + (os + i * step_s) * r.u + (ot + j * step_t) * r.v;
                     if (!inside_region(m, region, on_face)) continue;
                     gp.points.push_back(on_face + g.height_m * r.normal);
                 }
@@ -102,7 +102,8 @@ std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
         if (gp.points.empty()) {
             throw scene::InputError(
                 g.loc, fmt::format("grid '{}' has no point: face '{}' is smaller than twice its "
-                                   "border ({} m)", g.name, g.over, g.border_m));
+                                   "border ({} m)",
+                                   g.name, g.over, g.border_m));
         }
         out.push_back(std::move(gp));
     }

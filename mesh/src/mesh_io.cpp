@@ -222,10 +222,11 @@ std::vector<ObjFaceInfo> scan_obj(const std::filesystem::path& file, const Sourc
                 long id = std::strtol(head.c_str(), &end, 10);
                 if (head.empty() || *end != '\0' || id == 0) {
                     // OpenMesh's reader asserts (and aborts) on a face it gets no vertex from.
-                    throw InputError(where, fmt::format("{}: line {}: face corner '{}' has no "
-                                                        "vertex number (expected v, v/vt, v//vn "
-                                                        "or v/vt/vn, counting from 1)",
-                                                        name, line_no, scene::printable_token(toks[k])));
+                    throw InputError(where,
+                                     fmt::format("{}: line {}: face corner '{}' has no "
+                                                 "vertex number (expected v, v/vt, v//vn "
+                                                 "or v/vt/vn, counting from 1)",
+                                                 name, line_no, scene::printable_token(toks[k])));
                 }
                 if (id < 0) id += n_vertices + 1;
                 if (std::find(ids.begin(), ids.end(), id) != ids.end()) {

@@ -44,8 +44,9 @@ double area_of(const PolygonSet& set) {
 
 void add_loop(const Polygon& loop, std::vector<Segment2>& out) {
     for (auto e = loop.edges_begin(); e != loop.edges_end(); ++e) {
-        out.push_back({glm::dvec2(CGAL::to_double(e->source().x()), CGAL::to_double(e->source().y())),
-                       glm::dvec2(CGAL::to_double(e->target().x()), CGAL::to_double(e->target().y()))});
+        out.push_back(
+            {glm::dvec2(CGAL::to_double(e->source().x()), CGAL::to_double(e->source().y())),
+             glm::dvec2(CGAL::to_double(e->target().x()), CGAL::to_double(e->target().y()))});
     }
 }
 

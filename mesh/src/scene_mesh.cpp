@@ -26,7 +26,8 @@ using glm::dvec3;
 /// their area's flux leaves from a neighbour's triangle. One warning lists the worst surfaces.
 void warn_silent_triangles(SceneMesh& m, const MeshSettings& settings) {
     std::vector<double> shooting(m.regions.size(), 0.0);
-    for (const Patch& p : m.patches) shooting[static_cast<std::size_t>(p.region)] += p.shape_area_m2;
+    for (const Patch& p : m.patches)
+        shooting[static_cast<std::size_t>(p.region)] += p.shape_area_m2;
     std::size_t count = 0;
     double worst = 0.0;
     std::string worst_name;
@@ -137,7 +138,8 @@ void check_mesh_part_references(const scene::Case& c, const SceneMesh& m) {
         throw scene::InputError(
             at, fmt::format("{} = \"{}\": surface '{}' has no part '{}'; its parts are {}", key,
                             ref, owner, ref.substr(slash + 1),
-                            parts.empty() ? std::string("none") : fmt::format("{}", fmt::join(parts, ", "))));
+                            parts.empty() ? std::string("none")
+                                          : fmt::format("{}", fmt::join(parts, ", "))));
     };
     for (const scene::Grid& g : c.grids) check(g.over, g.loc, "over");
     for (const scene::Expect& e : c.expects) {
@@ -220,8 +222,9 @@ SceneMesh build_scene_mesh(const scene::Case& c, const MeshSettings& settings) {
         f.size_m.assign(std::size_t(f.nu) * std::size_t(f.nv), settings.patch_size_m);
     }
     if (conform(m.faces, std::vector<char>(m.faces.size(), 1), tol) > 0) {
-        m.warnings.push_back("patch boundaries of adjacent surfaces did not fully conform: "
-                             "a few T-junctions remain along shared edges");
+        m.warnings.push_back(
+            "patch boundaries of adjacent surfaces did not fully conform: "
+            "a few T-junctions remain along shared edges");
     }
 
     // Regions and charts, one per side; texels are the chart cells the region covers.
@@ -293,8 +296,9 @@ std::vector<std::int32_t> repatch(SceneMesh& m, const std::vector<double>& patch
         return old_of;
     }
     if (conform(m.faces, dirty, mesh_tolerance(m.faces)) > 0) {
-        m.warnings.push_back("patch boundaries of adjacent surfaces did not fully conform "
-                             "after refinement: a few T-junctions remain along shared edges");
+        m.warnings.push_back(
+            "patch boundaries of adjacent surfaces did not fully conform "
+            "after refinement: a few T-junctions remain along shared edges");
     }
     std::vector<std::vector<TexelRecord>> records(m.regions.size());
     for (std::size_t t = 0; t < m.texels.size(); ++t) {

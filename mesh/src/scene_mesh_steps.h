@@ -99,10 +99,10 @@ Cover cover_cells(const Face& f);
 
 /// A texel before it is placed in patch order.
 struct TexelRecord {
-    int cell = 0;          ///< in the face's (front) chart: j * nu + i
+    int cell = 0;  ///< in the face's (front) chart: j * nu + i
     double area = 0.0, fraction = 0.0;
     glm::dvec3 position{0.0};
-    int old = -1;          ///< its index in the previous texel order (repatch)
+    int old = -1;  ///< its index in the previous texel order (repatch)
 };
 
 /// The texels of a face: one per chart cell its triangles cover, in cell order, each the cell

@@ -79,8 +79,10 @@ void steal_texels(const Face& f, std::vector<std::vector<const TexelRecord*>>& o
         const dvec2 hi = glm::max(tri[0], glm::max(tri[1], tri[2])) - f.lo;
         double best = 0.0;
         int cell = -1;
-        for (int j = std::max(0, int(lo.y / f.cell.y)); j <= std::min(f.nv - 1, int(hi.y / f.cell.y)); ++j) {
-            for (int i = std::max(0, int(lo.x / f.cell.x)); i <= std::min(f.nu - 1, int(hi.x / f.cell.x)); ++i) {
+        for (int j = std::max(0, int(lo.y / f.cell.y));
+             j <= std::min(f.nv - 1, int(hi.y / f.cell.y)); ++j) {
+            for (int i = std::max(0, int(lo.x / f.cell.x));
+                 i <= std::min(f.nu - 1, int(hi.x / f.cell.x)); ++i) {
                 const int id = j * f.nu + i;
                 const int o = owner_of[std::size_t(id)];
                 if (o < 0 || owned[std::size_t(o)].size() < 2) continue;
@@ -154,14 +156,15 @@ void size_charts(const scene::Case& c, const MeshSettings& settings, std::vector
         face.lo = lo;
         face.cell = {ext.x / face.nu, ext.y / face.nv};
     }
-    const std::int64_t limit = settings.max_texels > 0 ? settings.max_texels : default_texel_limit();
+    const std::int64_t limit =
+        settings.max_texels > 0 ? settings.max_texels : default_texel_limit();
     if (!(cells <= double(limit))) {
         throw scene::InputError(
             c.solver.loc,
             fmt::format("texel_size_m = {} needs {} texels, more than the {} this machine's "
                         "memory allows; raise texel_size_m",
                         settings.texel_size_m,
-                        cells < 1e18          ? fmt::format("up to {:.0f}", cells)
+                        cells < 1e18           ? fmt::format("up to {:.0f}", cells)
                         : std::isfinite(cells) ? fmt::format("up to {:.3g}", cells)
                                                : std::string("more than 1e308"),
                         limit));

@@ -75,7 +75,8 @@ void mark_domain(Cdt& cdt) {
 class FieldCriteria : public Criteria {
 public:
     FieldCriteria(double shape_bound, const SizeField* field)
-        : CGAL::Delaunay_mesh_criteria_2<Cdt>(shape_bound), Criteria(shape_bound, 1.0),
+        : CGAL::Delaunay_mesh_criteria_2<Cdt>(shape_bound),
+          Criteria(shape_bound, 1.0),
           field_(field) {}
 
     class Is_bad : public Criteria::Is_bad {
@@ -93,8 +94,8 @@ public:
                                         glm::dot(a - b, a - b)};
             std::sort(sq.begin(), sq.end());
             double h = (*field_)((a + b + c) / 3.0);
-            h = std::min({h, (*field_)(0.5 * (a + b)), (*field_)(0.5 * (b + c)),
-                          (*field_)(0.5 * (c + a))});
+            h = std::min(
+                {h, (*field_)(0.5 * (a + b)), (*field_)(0.5 * (b + c)), (*field_)(0.5 * (c + a))});
             q.second = sq[2] / (h * h);
             if (q.size() > 1) {
                 q.first = 1;
@@ -109,7 +110,9 @@ public:
         const SizeField* field_;
     };
 
-    [[nodiscard]] Is_bad is_bad_object() const { return Is_bad(this->bound(), field_, this->traits); }
+    [[nodiscard]] Is_bad is_bad_object() const {
+        return Is_bad(this->bound(), field_, this->traits);
+    }
 
 private:
     const SizeField* field_;
@@ -121,7 +124,8 @@ void bisect(const glm::dvec2& a, const glm::dvec2& d, double s0, double s1, doub
             const SizeField& size, int depth, std::vector<double>& at) {
     constexpr int kSamples = 8;
     double h = std::numeric_limits<double>::max();
-    for (int k = 0; k <= kSamples; ++k) h = std::min(h, size(a + d * (s0 + (s1 - s0) * k / kSamples)));
+    for (int k = 0; k <= kSamples; ++k)
+        h = std::min(h, size(a + d * (s0 + (s1 - s0) * k / kSamples)));
     if (depth >= 20 || (s1 - s0) * len <= 0.5 * h) return;
     const double mid = 0.5 * (s0 + s1);
     bisect(a, d, s0, mid, len, size, depth + 1, at);

@@ -17,7 +17,6 @@ std::string number(const std::optional<double>& v, const char* format = "{:.6g}"
     return v ? fmt::format(fmt::runtime(format), *v) : std::string();
 }
 
-
 std::string read_bytes(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -26,16 +25,17 @@ std::string read_bytes(const std::filesystem::path& path) {
 }  // namespace
 
 std::string batch_csv(const std::vector<BatchRow>& rows) {
-    std::string text = "case,status,exit_code,time_s,avg_lux,min_lux,u0,max_lux,grid,shots,"
-                       "balance_error,backend,out,file,message\n";
+    std::string text =
+        "case,status,exit_code,time_s,avg_lux,min_lux,u0,max_lux,grid,shots,"
+        "balance_error,backend,out,file,message\n";
     for (const BatchRow& r : rows) {
-        text += fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{},{}\n",
-                            csv_field(r.case_name), r.status, r.exit_code, r.time_s,
-                            number(r.avg_lux), number(r.min_lux), number(r.u0, "{:.4f}"),
-                            number(r.max_lux), csv_field(r.grid),
-                            r.shots >= 0 ? std::to_string(r.shots) : std::string(),
-                            number(r.balance_error, "{:.3g}"), r.backend, csv_field(r.out_dir),
-                            csv_field(r.file), csv_field(r.message));
+        text +=
+            fmt::format("{},{},{},{:.3f},{},{},{},{},{},{},{},{},{},{},{}\n",
+                        csv_field(r.case_name), r.status, r.exit_code, r.time_s, number(r.avg_lux),
+                        number(r.min_lux), number(r.u0, "{:.4f}"), number(r.max_lux),
+                        csv_field(r.grid), r.shots >= 0 ? std::to_string(r.shots) : std::string(),
+                        number(r.balance_error, "{:.3g}"), r.backend, csv_field(r.out_dir),
+                        csv_field(r.file), csv_field(r.message));
     }
     return text;
 }
@@ -55,16 +55,16 @@ std::string batch_html(const std::vector<BatchRow>& rows, const std::string& tit
       << "td.l,th.l{text-align:left}tr.failed{background:#fde2e2}tr.not_converged"
          "{background:#fff4d6}\nimg{display:block;max-width:180px;max-height:140px}\n"
       << "</style></head><body>\n<h1>" << markup_escape(title) << "</h1>\n<p>" << rows.size()
-      << " cases: " << ok << " done, " << failed << " failed, "
-      << rows.size() - ok - failed << " not converged.</p>\n"
+      << " cases: " << ok << " done, " << failed << " failed, " << rows.size() - ok - failed
+      << " not converged.</p>\n"
       << "<table>\n<tr><th class=\"l\">case</th><th class=\"l\">status</th><th>exit</th>"
          "<th>time s</th><th class=\"l\">grid</th><th>E<sub>m</sub> lx</th>"
          "<th>E<sub>min</sub> lx</th><th>U<sub>0</sub></th><th>shots</th>"
          "<th>balance</th><th class=\"l\">view or map</th></tr>\n";
     for (const BatchRow& r : rows) {
         h << "<tr class=\"" << r.status << "\"><td class=\"l\">";
-        const bool report = !r.out_dir.empty() &&
-                            r.status != "failed";  // its folder holds the outputs
+        const bool report =
+            !r.out_dir.empty() && r.status != "failed";  // its folder holds the outputs
         if (report) h << "<a href=\"" << markup_escape(r.out_dir) << "/report.html\">";
         h << markup_escape(r.case_name) << (report ? "</a>" : "") << "<br><small>"
           << markup_escape(r.file) << "</small></td><td class=\"l\">" << r.status;
@@ -78,8 +78,8 @@ std::string batch_html(const std::vector<BatchRow>& rows, const std::string& tit
         if (!r.thumbnail.empty()) {
             const std::string png = read_bytes(r.thumbnail);
             if (!png.empty()) {
-                h << "<img alt=\"" << markup_escape(r.grid) << " illuminance\" src=\"data:image/png;base64,"
-                  << base64(png) << "\">";
+                h << "<img alt=\"" << markup_escape(r.grid)
+                  << " illuminance\" src=\"data:image/png;base64," << base64(png) << "\">";
             }
         }
         h << "</td></tr>\n";

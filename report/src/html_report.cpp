@@ -34,7 +34,8 @@ std::vector<SurfaceRow> surface_rows(const scene::Case& c, const mesh::SceneMesh
         }
         SurfaceRow& row = rows[it->second];
         const solver::PatchResult& pr = s.patches[p];
-        if (row.material != c.materials[static_cast<std::size_t>(r.material)].name) row.material = "(several)";
+        if (row.material != c.materials[static_cast<std::size_t>(r.material)].name)
+            row.material = "(several)";
         row.area += pa.area_m2;
         row.incident += pr.incident_lm;
         row.absorbed += pr.absorbed_lm;
@@ -51,8 +52,12 @@ std::string td(const std::string& text, bool left = false) {
     return (left ? "<td class=\"l\">" : "<td>") + markup_escape(text) + "</td>";
 }
 
-std::string g4(double v) { return fmt::format("{:.4g}", v); }
-std::string f1(double v) { return fmt::format("{:.1f}", v); }
+std::string g4(double v) {
+    return fmt::format("{:.4g}", v);
+}
+std::string f1(double v) {
+    return fmt::format("{:.1f}", v);
+}
 
 }  // namespace
 
@@ -80,13 +85,15 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
 
     // Summary.
     h << "<h2 id=\"summary\">Summary</h2>\n<table>\n"
-      << "<tr><th class=\"l\">surfaces</th>" << td(std::to_string(m.surface_names.size())) << "</tr>\n"
+      << "<tr><th class=\"l\">surfaces</th>" << td(std::to_string(m.surface_names.size()))
+      << "</tr>\n"
       << "<tr><th class=\"l\">patches / texels</th>"
       << td(fmt::format("{} / {}", m.patches.size(), m.texels.size())) << "</tr>\n"
       << "<tr><th class=\"l\">texel / patch size</th>"
       << td(fmt::format("{} m / {} m", c.solver.texel_size_m, c.solver.patch_size_m)) << "</tr>\n"
       << "<tr><th class=\"l\">shots</th>"
-      << td(fmt::format("{}, {}", s.shots, s.converged ? "converged" : "NOT converged (max_shots reached)"))
+      << td(fmt::format("{}, {}", s.shots,
+                        s.converged ? "converged" : "NOT converged (max_shots reached)"))
       << "</tr>\n<tr><th class=\"l\">unshot</th>"
       << td(fmt::format("{:.3g} % of emitted (converge {:.3g} %)", 100.0 * s.unshot_fraction,
                         100.0 * c.solver.converge))
@@ -108,14 +115,16 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
     // Energy balance.
     const solver::Energy& e = s.energy;
     h << "<h2 id=\"energy\">Energy balance (visible band)</h2>\n<table>\n";
-    for (const auto& [label, v] : {std::pair{"emitted", e.emitted_lm}, std::pair{"absorbed", e.absorbed_lm},
-                                   std::pair{"escaped (left the scene)", e.escaped_lm},
-                                   std::pair{"unshot (still to shoot)", e.unshot_lm}}) {
-        h << "<tr><th class=\"l\">" << label << "</th>" << td(fmt::format("{:.6g} lm", v)) << "</tr>\n";
+    for (const auto& [label, v] :
+         {std::pair{"emitted", e.emitted_lm}, std::pair{"absorbed", e.absorbed_lm},
+          std::pair{"escaped (left the scene)", e.escaped_lm},
+          std::pair{"unshot (still to shoot)", e.unshot_lm}}) {
+        h << "<tr><th class=\"l\">" << label << "</th>" << td(fmt::format("{:.6g} lm", v))
+          << "</tr>\n";
     }
-    h << "<tr><th class=\"l\">balance error</th>"
-      << td(fmt::format("{:.2g}", e.balance_error()))
-      << "</tr>\n</table>\n<p>balance error = |emitted − absorbed − escaped − unshot| / emitted.</p>\n";
+    h << "<tr><th class=\"l\">balance error</th>" << td(fmt::format("{:.2g}", e.balance_error()))
+      << "</tr>\n</table>\n<p>balance error = |emitted − absorbed − escaped − unshot| / "
+         "emitted.</p>\n";
 
     // Surfaces.
     h << "<h2 id=\"surfaces\">Surfaces</h2>\n<table>\n<tr><th class=\"l\">surface</th>"
@@ -125,7 +134,8 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
     h << "</tr>\n";
     for (const SurfaceRow& r : surface_rows(c, m, s)) {
         h << "<tr>" << td(r.name, true) << td(r.material, true) << td(g4(r.area))
-          << td(f1(r.incident)) << td(f1(r.absorbed)) << td(f1(r.area > 0 ? r.incident / r.area : 0.0))
+          << td(f1(r.incident)) << td(f1(r.absorbed))
+          << td(f1(r.area > 0 ? r.incident / r.area : 0.0))
           << td(f1(r.area > 0 ? r.exitance_area / r.area : 0.0));
         if (s.thermal.on) {
             h << td(fmt::format("{:.2f}", r.area > 0 ? r.temperature_area / r.area : 0.0))
@@ -146,15 +156,18 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
     if (!s.grids.empty()) {
         h << "<h2 id=\"grids\">Calculation grids (EN 12464-1)</h2>\n";
         std::vector<glm::dvec3> luminaires;
-        for (const scene::LuminaireInstance& l : c.luminaire_instances()) luminaires.push_back(l.position);
+        for (const scene::LuminaireInstance& l : c.luminaire_instances())
+            luminaires.push_back(l.position);
         for (const solver::GridResult& g : s.grids) {
             h << "<h3>" << markup_escape(g.name) << "</h3>\n<table>\n<tr><th>points</th>"
               << "<th>spacing m</th><th>E<sub>m</sub> lx</th><th>E<sub>min</sub> lx</th>"
-                 "<th>E<sub>max</sub> lx</th><th>U<sub>0</sub> = E<sub>min</sub>/E<sub>m</sub></th></tr>\n<tr>"
+                 "<th>E<sub>max</sub> lx</th><th>U<sub>0</sub> = "
+                 "E<sub>min</sub>/E<sub>m</sub></th></tr>\n<tr>"
               << td(std::to_string(g.points.size())) << td(fmt::format("{:.3g}", g.spacing_m))
               << td(f1(g.avg_lux)) << td(f1(g.min_lux)) << td(f1(g.max_lux))
               << td(fmt::format("{:.2f}", g.u0)) << "</tr>\n</table>\n<figure><img alt=\""
-              << markup_escape(g.name) << ": false-colour illuminance map\" src=\"data:image/png;base64,"
+              << markup_escape(g.name)
+              << ": false-colour illuminance map\" src=\"data:image/png;base64,"
               << base64(encode_png(render_grid(g, luminaires)))
               << "\"><figcaption>Illuminance on grid " << markup_escape(g.name)
               << " with isolux lines; rings mark the luminaires.</figcaption></figure>\n";
@@ -178,12 +191,14 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
     // Sensors.
     if (!c.sensors.empty()) {
         h << "<h2 id=\"sensors\">Sensors</h2>\n<table>\n<tr><th class=\"l\">sensor</th>"
-             "<th>x</th><th>y</th><th>z</th><th>lux</th><th>measured lux</th><th>residual lux</th></tr>\n";
+             "<th>x</th><th>y</th><th>z</th><th>lux</th><th>measured lux</th><th>residual "
+             "lux</th></tr>\n";
         for (std::size_t k = 0; k < c.sensors.size(); ++k) {
             const scene::Sensor& sn = c.sensors[k];
             h << "<tr>" << td(sn.name, true) << td(fmt::format("{:.3g}", sn.position.x))
-              << td(fmt::format("{:.3g}", sn.position.y)) << td(fmt::format("{:.3g}", sn.position.z))
-              << td(f1(s.sensor_lux[k])) << td(sn.measured_lux ? f1(*sn.measured_lux) : "")
+              << td(fmt::format("{:.3g}", sn.position.y))
+              << td(fmt::format("{:.3g}", sn.position.z)) << td(f1(s.sensor_lux[k]))
+              << td(sn.measured_lux ? f1(*sn.measured_lux) : "")
               << td(sn.measured_lux ? f1(s.sensor_lux[k] - *sn.measured_lux) : "") << "</tr>\n";
         }
         h << "</table>\n";
@@ -191,17 +206,21 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
 
     // Fit.
     if (fit) {
-        h << "<h2 id=\"fit\">Fitted reflectances</h2>\n<p>Least squares (" << markup_escape(fit->loss)
-          << " loss) within [" << fit->bound_lo << ", " << fit->bound_hi
-          << "]; std from the covariance of the fit.</p>\n<table>\n<tr><th class=\"l\">material</th>"
+        h << "<h2 id=\"fit\">Fitted reflectances</h2>\n<p>Least squares ("
+          << markup_escape(fit->loss) << " loss) within [" << fit->bound_lo << ", " << fit->bound_hi
+          << "]; std from the covariance of the fit.</p>\n<table>\n<tr><th "
+             "class=\"l\">material</th>"
              "<th>initial</th><th>fitted</th><th>std</th></tr>\n";
         for (const FitSection::Material& fm : fit->materials) {
             h << "<tr>" << td(fm.name, true) << td(fmt::format("{:.4f}", fm.initial))
-              << (fm.fitted ? td(fmt::format("{:.4f}", fm.reflectance)) : std::string("<td class=\"warn\">not fitted</td>"))
+              << (fm.fitted ? td(fmt::format("{:.4f}", fm.reflectance))
+                            : std::string("<td class=\"warn\">not fitted</td>"))
               << td(fm.fitted ? fmt::format("{:.4f}", fm.std) : "") << "</tr>\n";
         }
-        h << "</table>\n<h3>Residuals</h3>\n<table>\n<tr><th class=\"l\">reading</th><th>measured lx</th>"
-             "<th>before lx</th><th>residual before</th><th>after lx</th><th>residual after</th></tr>\n";
+        h << "</table>\n<h3>Residuals</h3>\n<table>\n<tr><th class=\"l\">reading</th><th>measured "
+             "lx</th>"
+             "<th>before lx</th><th>residual before</th><th>after lx</th><th>residual "
+             "after</th></tr>\n";
         // before: the transport model at the initial reflectances; after: the final solve
         for (const FitSection::Reading& r : fit->readings) {
             h << "<tr>" << td(r.name, true) << td(f1(r.measured_lux)) << td(f1(r.before_lux))
@@ -211,14 +230,17 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
         h << "</table>\n<p>RMSE " << f1(fit->rms_before) << " lx before, " << f1(fit->rms_after)
           << " lx after; MBE " << f1(fit->mbe_before) << " lx before, " << f1(fit->mbe_after)
           << " lx after.</p>\n";
-        for (const std::string& w : fit->warnings) h << "<p class=\"warn\">" << markup_escape(w) << "</p>\n";
+        for (const std::string& w : fit->warnings)
+            h << "<p class=\"warn\">" << markup_escape(w) << "</p>\n";
     }
 
     // Warnings.
     if (!c.warnings.empty() || !m.warnings.empty()) {
         h << "<h2 id=\"warnings\">Warnings</h2>\n<ul>\n";
-        for (const std::string& w : c.warnings) h << "<li class=\"warn\">" << markup_escape(w) << "</li>\n";
-        for (const std::string& w : m.warnings) h << "<li class=\"warn\">" << markup_escape(w) << "</li>\n";
+        for (const std::string& w : c.warnings)
+            h << "<li class=\"warn\">" << markup_escape(w) << "</li>\n";
+        for (const std::string& w : m.warnings)
+            h << "<li class=\"warn\">" << markup_escape(w) << "</li>\n";
         h << "</ul>\n";
     }
     h << "</body></html>\n";

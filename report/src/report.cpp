@@ -25,14 +25,15 @@ namespace {
 
 using nlohmann::json;
 
-json effect_json(const solver::EffectDecision& d) { return {{"on", d.on}, {"why", d.why}}; }
+json effect_json(const solver::EffectDecision& d) {
+    return {{"on", d.on}, {"why", d.why}};
+}
 
 /// Shortest text that reads back as the same double.
 std::string num(double x) {
     if (!std::isfinite(x)) return "nan";
     return fmt::format("{}", x);
 }
-
 
 }  // namespace
 
@@ -104,9 +105,14 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                    {"balance_error", s.energy.balance_error()}};
     j["memory_mb"] = peak_memory_mb();
     const Timing& t = info.timing;
-    j["timing_s"] = {{"load", t.load},     {"mesh", t.mesh},     {"direct", t.direct},
-                     {"solve", t.solve},   {"gather", t.gather}, {"report", t.report},
-                     {"total", t.total},   {"projection", t.projection},
+    j["timing_s"] = {{"load", t.load},
+                     {"mesh", t.mesh},
+                     {"direct", t.direct},
+                     {"solve", t.solve},
+                     {"gather", t.gather},
+                     {"report", t.report},
+                     {"total", t.total},
+                     {"projection", t.projection},
                      {"form_factor", t.form_factor}};
     json grids = json::object();
     for (const auto& g : s.grids) {
@@ -149,16 +155,16 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
     return j;
 }
 
-void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
-                   const mesh::SceneMesh& m, const solver::EffectPlan& plan,
-                   const solver::Solution& s, RunInfo& info,
+void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
+                   const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
                    const std::vector<solver::ViewImage>& views) {
     const auto t0 = std::chrono::steady_clock::now();
     std::filesystem::create_directories(dir);
 
     const bool thermal = s.thermal.on;
-    std::string text = "patch,surface,material,area_m2,cx,cy,cz,nx,ny,nz,illuminance_lux,"
-                       "exitance_lm_m2,incident_lm,absorbed_lm";
+    std::string text =
+        "patch,surface,material,area_m2,cx,cy,cz,nx,ny,nz,illuminance_lux,"
+        "exitance_lm_m2,incident_lm,absorbed_lm";
     text += thermal ? ",temperature_K,net_heat_W,net_heat_W_m2\n" : "\n";
     for (std::size_t p = 0; p < m.patches.size(); ++p) {
         const mesh::Patch& pa = m.patches[p];
@@ -188,7 +194,8 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
         write_file_atomic(dir / fmt::format("grid-{}.csv", g.name), text);
     }
     std::vector<glm::dvec3> luminaires;
-    for (const scene::LuminaireInstance& l : c.luminaire_instances()) luminaires.push_back(l.position);
+    for (const scene::LuminaireInstance& l : c.luminaire_instances())
+        luminaires.push_back(l.position);
     for (const auto& g : s.grids) {
         write_grid_png(dir / fmt::format("grid-{}.png", g.name), g, luminaires);
     }
@@ -227,9 +234,10 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
     if (!info.backend_note.empty()) line("backend   " + info.backend_note);
     line("effects");
     for (const auto& [name, d] : plan.list()) line(effect(name, *d));
-    line(fmt::format("mesh      {} surfaces, {} patches, {} texels (quality {}: texel {} m, patch {} m)",
-                     m.surface_names.size(), m.patches.size(), m.texels.size(), info.quality,
-                     c.solver.texel_size_m, c.solver.patch_size_m));
+    line(fmt::format(
+        "mesh      {} surfaces, {} patches, {} texels (quality {}: texel {} m, patch {} m)",
+        m.surface_names.size(), m.patches.size(), m.texels.size(), info.quality,
+        c.solver.texel_size_m, c.solver.patch_size_m));
     if (s.energy.emitted_lm <= 0.0 && s.thermal.on) {
         // Nothing emits light: every shot was the thermal band's (its own line below).
         line("solve     visible band: nothing emits light; the thermal band's shots are below");
@@ -239,37 +247,41 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
                          100.0 * s.unshot_fraction, 100.0 * c.solver.converge));
     }
     if (s.coarse_nodes > 0) {
-        line(fmt::format("transport two-level: {} patch shots onto the texels, {} from {} clusters of "
-                         "patches onto {} coarse nodes ({} node values computed, {} interpolated)",
-                         s.fine_shots, s.coarse_shots, s.coarse_shooters, s.coarse_nodes,
-                         s.coarse_evaluated, s.coarse_interpolated));
+        line(fmt::format(
+            "transport two-level: {} patch shots onto the texels, {} from {} clusters of "
+            "patches onto {} coarse nodes ({} node values computed, {} interpolated)",
+            s.fine_shots, s.coarse_shots, s.coarse_shooters, s.coarse_nodes, s.coarse_evaluated,
+            s.coarse_interpolated));
     }
     if (!s.overshoot.empty()) line("overshoot " + s.overshoot);
-    if (s.thermal.on && !s.thermal.overshoot.empty()) line("overshoot (thermal) " + s.thermal.overshoot);
-    line(fmt::format("energy    emitted {:.6g} lm, absorbed {:.6g} lm, escaped {:.4g} lm, unshot "
-                     "{:.4g} lm, balance error {:.2g}",
-                     s.energy.emitted_lm, s.energy.absorbed_lm, s.energy.escaped_lm,
-                     s.energy.unshot_lm, s.energy.balance_error()));
+    if (s.thermal.on && !s.thermal.overshoot.empty())
+        line("overshoot (thermal) " + s.thermal.overshoot);
+    line(
+        fmt::format("energy    emitted {:.6g} lm, absorbed {:.6g} lm, escaped {:.4g} lm, unshot "
+                    "{:.4g} lm, balance error {:.2g}",
+                    s.energy.emitted_lm, s.energy.absorbed_lm, s.energy.escaped_lm,
+                    s.energy.unshot_lm, s.energy.balance_error()));
     const Timing& t = info.timing;
-    line(fmt::format("time      load {:.3f} s, mesh {:.3f} s, direct {:.3f} s, solve {:.3f} s, "
-                     "gather {:.3f} s, report {:.3f} s, total {:.3f} s",
-                     t.load, t.mesh, t.direct, t.solve, t.gather, t.report, t.total));
+    line(
+        fmt::format("time      load {:.3f} s, mesh {:.3f} s, direct {:.3f} s, solve {:.3f} s, "
+                    "gather {:.3f} s, report {:.3f} s, total {:.3f} s",
+                    t.load, t.mesh, t.direct, t.solve, t.gather, t.report, t.total));
     for (const auto& g : s.grids) {
-        line(fmt::format("grid      {}: {} points at {:.3g} m, Eavg {:.1f} lx, Emin {:.1f} lx, "
-                         "Emax {:.1f} lx, U0 {:.2f}",
-                         g.name, g.points.size(), g.spacing_m, g.avg_lux, g.min_lux, g.max_lux,
-                         g.u0));
+        line(fmt::format(
+            "grid      {}: {} points at {:.3g} m, Eavg {:.1f} lx, Emin {:.1f} lx, "
+            "Emax {:.1f} lx, U0 {:.2f}",
+            g.name, g.points.size(), g.spacing_m, g.avg_lux, g.min_lux, g.max_lux, g.u0));
     }
     if (s.thermal.on) {
         const solver::ThermalSolution& th = s.thermal;
-        line(fmt::format("thermal   {} shots, {}, unshot {:.3g} %; {}, solved relative to {:.2f} K; net "
-                         "heat sum {:.4g} W, {} {:.4g} W, balance error {:.2g}",
-                         th.shots, th.converged ? "converged" : "NOT converged (max_shots reached)",
-                         100.0 * th.unshot_fraction,
-                         th.closed ? "closed" : fmt::format("open to {:g} K", th.environment_K),
-                         th.reference_K, th.net_heat_W,
-                         th.closed ? "escaped (discretisation)" : "to environment",
-                         th.energy.escaped_lm, th.balance_error));
+        line(fmt::format(
+            "thermal   {} shots, {}, unshot {:.3g} %; {}, solved relative to {:.2f} K; net "
+            "heat sum {:.4g} W, {} {:.4g} W, balance error {:.2g}",
+            th.shots, th.converged ? "converged" : "NOT converged (max_shots reached)",
+            100.0 * th.unshot_fraction,
+            th.closed ? "closed" : fmt::format("open to {:g} K", th.environment_K), th.reference_K,
+            th.net_heat_W, th.closed ? "escaped (discretisation)" : "to environment",
+            th.energy.escaped_lm, th.balance_error));
         for (const solver::ThermalSurface& ts : th.surfaces) {
             line(fmt::format("  {:<22} {:<11} T {:8.2f} K  net {:12.5g} W  {:10.4g} W/m2", ts.name,
                              solver::to_string(ts.condition), ts.temperature_K, ts.net_heat_W,

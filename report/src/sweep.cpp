@@ -15,8 +15,6 @@
 namespace exitance::report {
 namespace {
 
-
-
 /// A log10 axis over whole decades covering [lo, hi].
 struct LogAxis {
     double lo_decade, hi_decade;
@@ -33,7 +31,9 @@ struct LogAxis {
 /// The smallest error a log axis shows; exact answers (error 0) are drawn on it.
 constexpr double kErrorFloor = 1e-16;
 
-double shown_error(const SweepRow& r) { return std::max(r.max_rel_error, kErrorFloor); }
+double shown_error(const SweepRow& r) {
+    return std::max(r.max_rel_error, kErrorFloor);
+}
 
 }  // namespace
 
@@ -66,10 +66,12 @@ std::string sweep_csv(const std::vector<SweepRow>& rows) {
         const SweepRow& r = rows[i];
         const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
         out += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.6g},{},{:.6g},{:.6g},{},{:.9g},{},{},{}\n",
-                           csv_field(r.setting), r.texel_size_m, r.patch_size_m, r.converge, r.time_s,
-                           r.shots, r.max_rel_error, r.mean_rel_error, r.shooter_samples,
+                           csv_field(r.setting), r.texel_size_m, r.patch_size_m, r.converge,
+                           r.time_s, r.shots, r.max_rel_error, r.mean_rel_error, r.shooter_samples,
                            r.near_factor, r.converged ? "true" : "false", r.backend,
-                           r.reference ? "reference" : on_front ? "true" : "false");
+                           r.reference ? "reference"
+                           : on_front  ? "true"
+                                       : "false");
     }
     return out;
 }
@@ -103,29 +105,32 @@ std::string sweep_svg(const std::vector<SweepRow>& rows, const std::string& titl
         W, H, left, markup_escape(title), markup_escape(against), top, pw, ph);
     for (double d = tx.lo_decade; d <= tx.hi_decade + 0.5; d += 1.0) {
         const double x = X(std::pow(10.0, d));
-        s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#ddd\"/>\n"
-                         "<text x=\"{0:.1f}\" y=\"{3}\" text-anchor=\"middle\">1e{4:.0f}</text>\n",
-                         x, top, top + ph, top + ph + 18, d);
+        s += fmt::format(
+            "<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#ddd\"/>\n"
+            "<text x=\"{0:.1f}\" y=\"{3}\" text-anchor=\"middle\">1e{4:.0f}</text>\n",
+            x, top, top + ph, top + ph + 18, d);
     }
     for (double d = ey.lo_decade; d <= ey.hi_decade + 0.5; d += 1.0) {
         const double y = Y(std::pow(10.0, d));
-        s += fmt::format("<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>\n"
-                         "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">1e{5:.0f}</text>\n",
-                         left, y, left + pw, left - 6, y + 4, d);
+        s += fmt::format(
+            "<line x1=\"{0}\" y1=\"{1:.1f}\" x2=\"{2}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>\n"
+            "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">1e{5:.0f}</text>\n",
+            left, y, left + pw, left - 6, y + 4, d);
     }
     s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">time (s)</text>\n",
                      left + pw / 2, H - 18);
-    s += fmt::format("<text transform=\"translate(22 {}) rotate(-90)\" text-anchor=\"middle\">"
-                     "max relative error</text>\n",
-                     top + ph / 2);
+    s += fmt::format(
+        "<text transform=\"translate(22 {}) rotate(-90)\" text-anchor=\"middle\">"
+        "max relative error</text>\n",
+        top + ph / 2);
 
     const std::vector<std::size_t> front = pareto_front(rows);
     std::string points;
     for (std::size_t i : front) {
         points += fmt::format("{:.1f},{:.1f} ", X(rows[i].time_s), Y(shown_error(rows[i])));
     }
-    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\"/>\n",
-                     points);
+    s += fmt::format(
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\"/>\n", points);
     std::vector<std::array<double, 3>> placed;  // x, baseline, width of each label
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const SweepRow& r = rows[i];
@@ -147,15 +152,17 @@ std::string sweep_svg(const std::vector<SweepRow>& rows, const std::string& titl
             ly = y - 5 + (k % 2 == 1 ? 1.0 : -1.0) * h * double((k + 1) / 2);
         }
         placed.push_back({x + 7, ly, w});
-        s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", x + 7, ly, markup_escape(label));
+        s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", x + 7, ly,
+                         markup_escape(label));
     }
     double ly = top + 10;
     for (const SweepRow& r : rows) {
         if (!r.reference) continue;
-        s += fmt::format("<text x=\"{}\" y=\"{:.1f}\" fill=\"#555\">reference '{}':</text>\n"
-                         "<text x=\"{}\" y=\"{:.1f}\" fill=\"#555\">{:.3g} s, {} shots</text>\n",
-                         left + pw + 10, ly, markup_escape(r.setting), left + pw + 10, ly + 16,
-                         r.time_s, r.shots);
+        s += fmt::format(
+            "<text x=\"{}\" y=\"{:.1f}\" fill=\"#555\">reference '{}':</text>\n"
+            "<text x=\"{}\" y=\"{:.1f}\" fill=\"#555\">{:.3g} s, {} shots</text>\n",
+            left + pw + 10, ly, markup_escape(r.setting), left + pw + 10, ly + 16, r.time_s,
+            r.shots);
         ly += 40;
     }
     s += "</svg>\n";

@@ -2,7 +2,6 @@
 
 #include "exitance/report/texture_exr.h"
 
-
 #include <cstddef>
 #include <exception>
 #include <set>
@@ -24,7 +23,9 @@
 namespace exitance::report {
 namespace {
 
-std::string region_stem(const mesh::Region& r) { return file_stem(r.name) + (r.back ? "_back" : ""); }
+std::string region_stem(const mesh::Region& r) {
+    return file_stem(r.name) + (r.back ? "_back" : "");
+}
 
 std::string lower(std::string s) {
     for (char& ch : s) {
@@ -33,11 +34,13 @@ std::string lower(std::string s) {
     return s;
 }
 
-Imath::V3d v3d(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+Imath::V3d v3d(const glm::dvec3& v) {
+    return {v.x, v.y, v.z};
+}
 
 /// One region's texture: Y, E, A planes of nu x nv floats, row y = nv - 1 - j.
-void write_region(const std::filesystem::path& path, const scene::Case& c,
-                  const mesh::SceneMesh& m, const solver::Solution& s, std::size_t region) {
+void write_region(const std::filesystem::path& path, const scene::Case& c, const mesh::SceneMesh& m,
+                  const solver::Solution& s, std::size_t region) {
     const mesh::Region& r = m.regions[region];
     const mesh::Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
     const int nu = ch.nu, nv = ch.nv;
@@ -58,7 +61,8 @@ void write_region(const std::filesystem::path& path, const scene::Case& c,
     const double du = glm::length(ch.du), dv = glm::length(ch.dv);
     Imf::Header header(nu, nv, static_cast<float>(du / dv));
     header.compression() = Imf::ZIP_COMPRESSION;
-    for (const char* name : {"A", "E", "Y"}) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+    for (const char* name : {"A", "E", "Y"})
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
     header.insert(kExrSurface, Imf::StringAttribute(r.name));
     header.insert(kExrSide, Imf::StringAttribute(r.back ? "back" : "front"));
     header.insert(kExrMaterial,
@@ -93,7 +97,8 @@ std::vector<std::string> texture_names(const mesh::SceneMesh& m) {
     for (const mesh::Region& r : m.regions) {
         const std::string stem = region_stem(r);
         std::string name = stem;
-        for (int k = 2; !taken.insert(lower(name)).second; ++k) name = fmt::format("{}-{}", stem, k);
+        for (int k = 2; !taken.insert(lower(name)).second; ++k)
+            name = fmt::format("{}-{}", stem, k);
         names.push_back(name + ".exr");
     }
     return names;

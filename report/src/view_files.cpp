@@ -1,6 +1,5 @@
 #include "exitance/report/view_files.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -26,13 +25,15 @@ double white_point(const solver::ViewImage& v) {
         if (l > 0.0f) lit.push_back(l);
     }
     if (lit.empty()) return 0.0;
-    const std::size_t k = std::min(lit.size() - 1, static_cast<std::size_t>(0.99 * double(lit.size())));
+    const std::size_t k =
+        std::min(lit.size() - 1, static_cast<std::size_t>(0.99 * double(lit.size())));
     std::nth_element(lit.begin(), lit.begin() + static_cast<std::ptrdiff_t>(k), lit.end());
     return lit[k];
 }
 
 Image tone_map(const solver::ViewImage& v) {
-    Image img{v.width, v.height, std::vector<std::uint8_t>(std::size_t(v.width) * std::size_t(v.height) * 3)};
+    Image img{v.width, v.height,
+              std::vector<std::uint8_t>(std::size_t(v.width) * std::size_t(v.height) * 3)};
     const double white = white_point(v);
     for (std::size_t q = 0; q < v.luminance.size(); ++q) {
         const double x = white > 0.0 ? std::clamp(double(v.luminance[q]) / white, 0.0, 1.0) : 0.0;
@@ -52,8 +53,9 @@ void write_exr(const std::filesystem::path& path, const solver::ViewImage& v) {
     header.insert("exitance:units", Imf::StringAttribute("Y: luminance cd/m^2 (diffuse: B / pi)"));
     header.insert("exitance:renderer", Imf::StringAttribute(v.renderer));
     Imf::FrameBuffer fb;
-    fb.insert("Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(v.luminance.data())),
-                              sizeof(float), sizeof(float) * std::size_t(v.width)));
+    fb.insert(
+        "Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(v.luminance.data())),
+                        sizeof(float), sizeof(float) * std::size_t(v.width)));
     write_exr_atomic(path, header, fb, v.height);
 }
 

@@ -1,4 +1,5 @@
-/// load_case: the case file (docs/format.md §6; keys in docs/case-file.md) from TOML to validated structs.
+/// load_case: the case file (docs/format.md §6; keys in docs/case-file.md) from TOML to validated
+/// structs.
 ///
 /// Entries are read in file order, so the first error reported is the first in the file.
 /// Names that refer to other entries (materials, surfaces, sensors, grids) are resolved after

@@ -10,7 +10,9 @@
 
 namespace exitance::scene::detail {
 
-std::string Scope::field(std::string_view key) const { return prefix + std::string(key) + owner; }
+std::string Scope::field(std::string_view key) const {
+    return prefix + std::string(key) + owner;
+}
 
 Scope Scope::nested(std::string_view key) const {
     return Scope{"in " + field(key), prefix + std::string(key) + ".", owner};
@@ -56,7 +58,9 @@ std::string type_name(const toml::node& n) {
     return "nothing";
 }
 
-std::string format_number(double x) { return fmt::format("{}", x); }
+std::string format_number(double x) {
+    return fmt::format("{}", x);
+}
 
 std::string format_vec3(const glm::dvec3& v) {
     return fmt::format("[{}, {}, {}]", format_number(v.x), format_number(v.y), format_number(v.z));

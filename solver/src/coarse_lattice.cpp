@@ -20,7 +20,6 @@ namespace {
 
 using glm::dvec3;
 
-
 /// The 2 x 2 rule of a whole hat: per axis the weights 1 - |i| / k over i in (-k, k) have
 /// mean 0 and second moment M2 / M0; two points at +-sqrt(M2 / M0) (in texels) match both and
 /// the odd moments, so the rule is exact for cubics on each axis.
@@ -33,7 +32,6 @@ double hat_moment_offset(int k) {
     }
     return std::sqrt(m2 / m0);
 }
-
 
 }  // namespace
 
@@ -54,29 +52,31 @@ std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
         dirs[k][1] = std::sin(polar) * std::sin(azimuth);
         dirs[k][2] = std::cos(polar);
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.texels.size(), 256),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t t = range.begin(); t != range.end(); ++t) {
-            const mesh::Region& reg = m.regions[static_cast<std::size_t>(m.texels.region[t])];
-            const dvec3 u = glm::normalize(reg.u), v = glm::cross(reg.normal, u);
-            const dvec3 o = m.texels.position[t] + offset * reg.normal;
-            bool sees = false;
-            for (int k = 0; k < kRays && !sees; ++k) {
-                const dvec3 d = dirs[k][0] * u + dirs[k][1] * v + dirs[k][2] * reg.normal;
-                const long hit_triangle = scene.hit(o, d);
-                if (hit_triangle < 0) {
-                    sees = true;  // out of the scene
-                    break;
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, m.texels.size(), 256),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                const mesh::Region& reg = m.regions[static_cast<std::size_t>(m.texels.region[t])];
+                const dvec3 u = glm::normalize(reg.u), v = glm::cross(reg.normal, u);
+                const dvec3 o = m.texels.position[t] + offset * reg.normal;
+                bool sees = false;
+                for (int k = 0; k < kRays && !sees; ++k) {
+                    const dvec3 d = dirs[k][0] * u + dirs[k][1] * v + dirs[k][2] * reg.normal;
+                    const long hit_triangle = scene.hit(o, d);
+                    if (hit_triangle < 0) {
+                        sees = true;  // out of the scene
+                        break;
+                    }
+                    const auto r = static_cast<std::size_t>(
+                        m.occluders.region[static_cast<std::size_t>(hit_triangle)]);
+                    const mesh::Region& hit = m.regions[r];
+                    // Its front, or the back of a two-sided surface (the region after it).
+                    sees = glm::dot(d, hit.normal) < 0.0 ||
+                           (r + 1 < m.regions.size() && m.regions[r + 1].back);
                 }
-                const auto r = static_cast<std::size_t>(m.occluders.region[static_cast<std::size_t>(hit_triangle)]);
-                const mesh::Region& hit = m.regions[r];
-                // Its front, or the back of a two-sided surface (the region after it).
-                sees = glm::dot(d, hit.normal) < 0.0 ||
-                       (r + 1 < m.regions.size() && m.regions[r + 1].back);
+                blind[t] = sees ? 0 : 1;
             }
-            blind[t] = sees ? 0 : 1;
-        }
-    });
+        });
     return blind;
 }
 
@@ -116,7 +116,8 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
         const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
         for (int q = 0; q < 4; ++q) {
             if (w[q] <= 0.0) continue;
-            const std::int64_t slot = L.slot_base[r] + std::int64_t(b + q / 2) * L.columns[r] + (a + q % 2);
+            const std::int64_t slot =
+                L.slot_base[r] + std::int64_t(b + q / 2) * L.columns[r] + (a + q % 2);
             entries.push_back({slot, static_cast<std::int32_t>(t), float(w[q])});
         }
     }
@@ -128,7 +129,8 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
     for (std::size_t e = 0; e < entries.size(); ++e) {
         if (e == 0 || entries[e].slot != entries[e - 1].slot) {
             L.support_first.push_back(static_cast<std::int32_t>(e));
-            L.slot_node[static_cast<std::size_t>(entries[e].slot)] = static_cast<std::int32_t>(slot_of.size());
+            L.slot_node[static_cast<std::size_t>(entries[e].slot)] =
+                static_cast<std::int32_t>(slot_of.size());
             slot_of.push_back(entries[e].slot);
         }
         L.support_texel.push_back(entries[e].texel);
@@ -169,7 +171,8 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
             whole = whole && mesh::whole_cell(m, t);
             // The quadrant of the hat it lies in (texels on the node's row or column count
             // on its low side).
-            const int q = (m.texels.i[t] > L.a[n] * k ? 1 : 0) + (m.texels.j[t] > L.b[n] * k ? 2 : 0);
+            const int q =
+                (m.texels.i[t] > L.a[n] * k ? 1 : 0) + (m.texels.j[t] > L.b[n] * k ? 2 : 0);
             qw[q].add(aw);
             qc[q] += aw * m.texels.position[t];
         }
@@ -210,7 +213,8 @@ void add_interpolated(const CoarseLattice& L, const std::vector<double>& node_H,
     for (std::size_t n = 0; n < L.size(); ++n) {
         for (auto e = L.support_first[n]; e < L.support_first[n + 1]; ++e) {
             const auto k = static_cast<std::size_t>(e);
-            texel_H[static_cast<std::size_t>(L.support_texel[k])] += double(L.support_phi[k]) * node_H[n];
+            texel_H[static_cast<std::size_t>(L.support_texel[k])] +=
+                double(L.support_phi[k]) * node_H[n];
         }
     }
 }

@@ -18,10 +18,8 @@ std::vector<glm::dvec3> extreme_points(const std::vector<glm::dvec3>& points) {
     // answer: every point lies on the plane of the others.
     std::size_t i = 1, j, k;
     while (i < in.size() && in[i] == in[0]) ++i;
-    for (j = i + 1; j < in.size() && CGAL::collinear(in[0], in[i], in[j]); ++j) {
-    }
-    for (k = j + 1; k < in.size() && CGAL::coplanar(in[0], in[i], in[j], in[k]); ++k) {
-    }
+    for (j = i + 1; j < in.size() && CGAL::collinear(in[0], in[i], in[j]); ++j) {}
+    for (k = j + 1; k < in.size() && CGAL::coplanar(in[0], in[i], in[j], in[k]); ++k) {}
     const bool full = k < in.size();
     if (!full) return points;
     std::vector<K::Point_3> out;

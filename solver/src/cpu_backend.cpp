@@ -35,8 +35,8 @@ using glm::dvec3;
 constexpr int kPointVisibility = 4;
 
 /// A photometric source's cell is split until each part subtends at most about (1 degree)^2.
-constexpr double kCellSolidAngle = (3.14159265358979323846 / 180.0) *
-                                   (3.14159265358979323846 / 180.0);
+constexpr double kCellSolidAngle =
+    (3.14159265358979323846 / 180.0) * (3.14159265358979323846 / 180.0);
 /// Halvings at most: a 0.1 m cell down to 1.5 micrometres.
 constexpr int kMaxCellDepth = 16;
 
@@ -79,7 +79,8 @@ public:
                  const std::vector<std::int32_t>& old_of) override {
         const auto permute = [&](std::vector<double>& x) {
             std::vector<double> y(old_of.size());
-            for (std::size_t t = 0; t < old_of.size(); ++t) y[t] = x[static_cast<std::size_t>(old_of[t])];
+            for (std::size_t t = 0; t < old_of.size(); ++t)
+                y[t] = x[static_cast<std::size_t>(old_of[t])];
             x.swap(y);
         };
         permute(H_);
@@ -149,7 +150,8 @@ public:
         // The patch's flux leaves its triangle: exitance over the triangle's own area.
         const double dB = phi / s.shape_area_m2;
         const double residual = -overshoot_lm / s.area_m2;
-        for_texels(static_cast<std::size_t>(patch), [&](std::size_t t) { unshot_B_[t] = residual; });
+        for_texels(static_cast<std::size_t>(patch),
+                   [&](std::size_t t) { unshot_B_[t] = residual; });
         patch_unshot_[static_cast<std::size_t>(patch)] = -overshoot_lm;
 
         auto t0 = std::chrono::steady_clock::now();
@@ -160,7 +162,8 @@ public:
             // shooter's plane (its own region included).
             bool any_front = false;
             if (exchange_->can(s.region, rq.region)) {
-                for (const auto& v : rq.p) any_front |= glm::dot(v - s.centroid, s.normal) > offset_;
+                for (const auto& v : rq.p)
+                    any_front |= glm::dot(v - s.centroid, s.normal) > offset_;
             }
             for_texels(q, [&](std::size_t t) {
                 const dvec3& r = m.texels.position[t];
@@ -376,11 +379,14 @@ private:
 
 }  // namespace
 
-std::unique_ptr<ShootingBackend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+std::unique_ptr<ShootingBackend> make_cpu_backend() {
+    return std::make_unique<CpuBackend>();
+}
 
 std::string cpu_backend_summary() {
     return fmt::format("double-precision reference, Embree {}.{}.{}, {} threads", RTC_VERSION_MAJOR,
-                       RTC_VERSION_MINOR, RTC_VERSION_PATCH, tbb::this_task_arena::max_concurrency());
+                       RTC_VERSION_MINOR, RTC_VERSION_PATCH,
+                       tbb::this_task_arena::max_concurrency());
 }
 
 struct ThreadLimit::Impl {

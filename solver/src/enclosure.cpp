@@ -34,17 +34,19 @@ Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch) {
         const glm::dvec3 o = p.centroid + offset * n;
         for (int k = 0; k < rays_per_patch; ++k) {
             // Cosine-distributed: uniform on the disc, lifted to the hemisphere.
-            const double u = (k + 0.5) / rays_per_patch, phi = 2.0 * kPi * radical_inverse(unsigned(k));
+            const double u = (k + 0.5) / rays_per_patch,
+                         phi = 2.0 * kPi * radical_inverse(unsigned(k));
             const double r = std::sqrt(u);
-            const glm::dvec3 d = r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(1.0 - u) * n;
+            const glm::dvec3 d =
+                r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(1.0 - u) * n;
             const long tri = scene.hit(o, d);
             ++e.rays;
             if (tri < 0) {
                 ++e.escaped;
                 continue;
             }
-            const mesh::Region& r_hit =
-                m.regions[static_cast<std::size_t>(m.occluders.region[static_cast<std::size_t>(tri)])];
+            const mesh::Region& r_hit = m.regions[static_cast<std::size_t>(
+                m.occluders.region[static_cast<std::size_t>(tri)])];
             const bool two_sided = m.faces[static_cast<std::size_t>(r_hit.face)].two_sided;
             if (!two_sided && glm::dot(d, r_hit.normal) > 0.0) ++e.escaped;
         }

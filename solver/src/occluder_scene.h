@@ -24,8 +24,9 @@ inline RTCScene occluder_scene(RTCDevice device, const mesh::Occluders& occ,
     const std::size_t ntri = occ.region.size();
     if (ntri > 0) {
         RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), occ.vertices.size()));
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                              RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                              occ.vertices.size()));
         for (std::size_t k = 0; k < occ.vertices.size(); ++k) {
             for (int q = 0; q < 3; ++q) v[3 * k + std::size_t(q)] = occ.vertices[k][q];
         }
@@ -49,7 +50,8 @@ inline double ray_offset(const mesh::SceneMesh& m) {
 /// A device and scene of the occluders, for first-hit rays (the enclosure probe, blind texels).
 class EmbreeScene {
 public:
-    explicit EmbreeScene(const mesh::Occluders& occ, RTCBuildQuality quality = RTC_BUILD_QUALITY_MEDIUM) {
+    explicit EmbreeScene(const mesh::Occluders& occ,
+                         RTCBuildQuality quality = RTC_BUILD_QUALITY_MEDIUM) {
         device_ = rtcNewDevice("verbose=0");
         if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
         scene_ = occluder_scene(device_, occ, quality);

@@ -14,9 +14,12 @@ namespace {
 
 EffectDecision decide(scene::EffectMode mode, bool needed, std::string why) {
     switch (mode) {
-        case scene::EffectMode::on: return {true, "forced on in [effects]"};
-        case scene::EffectMode::off: return {false, "forced off in [effects]"};
-        case scene::EffectMode::automatic: break;
+        case scene::EffectMode::on:
+            return {true, "forced on in [effects]"};
+        case scene::EffectMode::off:
+            return {false, "forced off in [effects]"};
+        case scene::EffectMode::automatic:
+            break;
     }
     return {needed, std::move(why)};
 }
@@ -29,7 +32,8 @@ bool can_occlude(const scene::Case& c, const mesh::SceneMesh& m) {
     std::vector<glm::dvec3> points;
     // The patches' corners in double (the occluders are float: 0.2 m is 3e-9 off).
     for (std::size_t r = 0; r < m.regions.size(); ++r) {
-        for (const glm::dvec3& v : mesh::region_corners(m, static_cast<int>(r))) points.push_back(v);
+        for (const glm::dvec3& v : mesh::region_corners(m, static_cast<int>(r)))
+            points.push_back(v);
     }
     for (const auto& l : c.luminaire_instances()) points.push_back(l.position);
     for (const auto& s : c.sensors) points.push_back(s.position);
@@ -38,7 +42,8 @@ bool can_occlude(const scene::Case& c, const mesh::SceneMesh& m) {
         // normal; test the raised face corners.
         for (int r : mesh::find_regions(m, g.over)) {
             const mesh::Region& reg = m.regions[static_cast<std::size_t>(r)];
-            for (const glm::dvec3& v : mesh::region_corners(m, r)) points.push_back(v + g.height_m * reg.normal);
+            for (const glm::dvec3& v : mesh::region_corners(m, r))
+                points.push_back(v + g.height_m * reg.normal);
         }
     }
     points = extreme_points(points);
@@ -58,7 +63,8 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
     std::size_t emitters = 0;
     std::vector<std::string> seen;
     for (const mesh::Region& r : m.regions) {
-        if (r.bc.exitance_lm_m2 > 0.0 && std::find(seen.begin(), seen.end(), r.name) == seen.end()) {
+        if (r.bc.exitance_lm_m2 > 0.0 &&
+            std::find(seen.begin(), seen.end(), r.name) == seen.end()) {
             seen.push_back(r.name);
             ++emitters;
         }
@@ -73,18 +79,17 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
     plan.direct = decide(c.effects.direct, lums + emitters > 0, why);
 
     const bool occlude = can_occlude(c, m);
-    plan.shadows = decide(c.effects.shadows, occlude,
-                          occlude ? "surfaces can occlude one another"
-                                  : "convex arrangement: nothing can occlude");
+    plan.shadows = decide(
+        c.effects.shadows, occlude,
+        occlude ? "surfaces can occlude one another" : "convex arrangement: nothing can occlude");
 
     double rho_max = 0.0;
     for (const mesh::Region& r : m.regions) {
         rho_max = std::max(rho_max, c.materials[static_cast<std::size_t>(r.material)].reflectance);
     }
-    plan.interreflection =
-        decide(c.effects.interreflection, rho_max > 0.0,
-               rho_max > 0.0 ? fmt::format("max reflectance {:.3g}", rho_max)
-                             : std::string("every reflectance is 0"));
+    plan.interreflection = decide(c.effects.interreflection, rho_max > 0.0,
+                                  rho_max > 0.0 ? fmt::format("max reflectance {:.3g}", rho_max)
+                                                : std::string("every reflectance is 0"));
 
     // Colour: only materials some region uses count.
     const scene::Material* coloured = nullptr;
@@ -92,12 +97,12 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
         const scene::Material& mat = c.materials[static_cast<std::size_t>(r.material)];
         if (mat.coloured && !coloured) coloured = &mat;
     }
-    plan.colour = decide(c.effects.colour, coloured != nullptr && plan.interreflection.on,
-                         coloured ? (plan.interreflection.on
-                                         ? fmt::format("material '{}' is coloured: three channels",
-                                                       coloured->name)
-                                         : std::string("no interreflection: one channel"))
-                                  : std::string("every material is gray: one channel"));
+    plan.colour = decide(
+        c.effects.colour, coloured != nullptr && plan.interreflection.on,
+        coloured ? (plan.interreflection.on
+                        ? fmt::format("material '{}' is coloured: three channels", coloured->name)
+                        : std::string("no interreflection: one channel"))
+                 : std::string("every material is gray: one channel"));
 
     std::size_t fixed = 0, flux = 0;
     const scene::SourceLoc* first_flux = nullptr;
@@ -131,10 +136,10 @@ EffectPlan plan_effects(const scene::Case& c, const mesh::SceneMesh& m) {
                             plan.enclosure.rays));
         }
         if (!plan.enclosure.closed()) {
-            plan.thermal.why += fmt::format(", open to the environment at {:g} K ({:.3g} % of "
-                                            "sample rays leave)",
-                                            c.environment.temperature_K,
-                                            100.0 * plan.enclosure.escape_fraction());
+            plan.thermal.why += fmt::format(
+                ", open to the environment at {:g} K ({:.3g} % of "
+                "sample rays leave)",
+                c.environment.temperature_K, 100.0 * plan.enclosure.escape_fraction());
         } else {
             plan.thermal.why += ", closed enclosure";
         }

@@ -25,8 +25,8 @@ double adaptive_form_factor(const dvec3& corner, const dvec3& du, const dvec3& d
     double sum = 0.0;
     for (int a = 0; a < 2; ++a) {
         for (int b = 0; b < 2; ++b) {
-            sum += adaptive_form_factor(corner + (0.5 * a) * du + (0.5 * b) * dv, 0.5 * du, 0.5 * dv,
-                                        n, s, depth - 1, tolerance);
+            sum += adaptive_form_factor(corner + (0.5 * a) * du + (0.5 * b) * dv, 0.5 * du,
+                                        0.5 * dv, n, s, depth - 1, tolerance);
         }
     }
     return 0.25 * sum;
@@ -70,7 +70,9 @@ double cell_form_factor(const dvec3& corner, const dvec3& du, const dvec3& dv, c
 }
 
 ShotRays::ShotRays(RTCScene scene, double offset, bool shadows, int shooter_samples)
-    : scene_(scene), offset_(offset), shadows_(shadows),
+    : scene_(scene),
+      offset_(offset),
+      shadows_(shadows),
       parts_(triangle_parts(std::min(shooter_samples, kMaxParts))) {}
 
 void ShotRays::aim_at_point(const dvec3& p) {

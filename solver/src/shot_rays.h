@@ -66,10 +66,10 @@ public:
 
     /// Whether nothing lies between org and target (short of it when `on_surface`, so the
     /// surface the target lies on does not occlude it).
-    [[nodiscard]] bool clear(const glm::dvec3& org, const glm::dvec3& target, bool on_surface) const;
+    [[nodiscard]] bool clear(const glm::dvec3& org, const glm::dvec3& target,
+                             bool on_surface) const;
 
 private:
-
     RTCScene scene_;
     double offset_;
     bool shadows_;

@@ -50,11 +50,13 @@ std::vector<std::int32_t> refine(
         std::vector<double> scale(m.patches.size(), 1.0);
         for (std::size_t p = 0; p < m.patches.size(); ++p) scale[p] = scale_of(p, field, round);
         int changed = 0;
-        const std::vector<std::int32_t> old = mesh::repatch(m, scale, o.min_size_m, o.max_size_m, &changed);
+        const std::vector<std::int32_t> old =
+            mesh::repatch(m, scale, o.min_size_m, o.max_size_m, &changed);
         if (changed == 0) break;
         ++rounds;
         std::vector<double> f2(old.size());
-        for (std::size_t t = 0; t < old.size(); ++t) f2[t] = field[static_cast<std::size_t>(old[t])];
+        for (std::size_t t = 0; t < old.size(); ++t)
+            f2[t] = field[static_cast<std::size_t>(old[t])];
         field.swap(f2);
         if (total.empty()) {
             total = old;
@@ -141,11 +143,13 @@ double patch_effect(const mesh::SceneMesh& m, const std::vector<double>& exitanc
         const glm::dvec3 d = receivers.position[r] - c;
         const double dist = glm::length(d);
         if (dist <= 0.0 || reference[r] <= 0.0) continue;
-        const double cs = glm::dot(pa.normal, d) / dist, cr = -glm::dot(receivers.normal[r], d) / dist;
+        const double cs = glm::dot(pa.normal, d) / dist,
+                     cr = -glm::dot(receivers.normal[r], d) / dist;
         if (cs <= 0.0 || cr <= 0.0) continue;
         const double ss = std::sqrt(std::max(0.0, 1.0 - cs * cs));
         const double sr = std::sqrt(std::max(0.0, 1.0 - cr * cr));
-        const double grad = (2.0 * cs * cr + cr * ss + cs * sr) / (std::numbers::pi * dist * dist * dist);
+        const double grad =
+            (2.0 * cs * cr + cr * ss + cs * sr) / (std::numbers::pi * dist * dist * dist);
         worst = std::max(worst, moment * grad / reference[r]);
     }
     return worst;
@@ -165,14 +169,14 @@ namespace {
 
 /// What one band's run through the shooting loop leaves.
 struct BandOutcome {
-    Band band;                       ///< in the final texel order
+    Band band;  ///< in the final texel order
     std::vector<double> H, virtual_H;
     Energy energy;
     long long shots = 0;
     bool converged = true;
-    double unshot_fraction = 0.0;    ///< sum |unshot| / sum |emitted|
+    double unshot_fraction = 0.0;  ///< sum |unshot| / sum |emitted|
     double solve_s = 0.0;
-    std::string overshoot;           ///< whether it overshot, and why
+    std::string overshoot;  ///< whether it overshot, and why
 };
 
 /// Whether a band overshoots, and by how much.
@@ -205,10 +209,11 @@ Overshoot plan_overshoot(const OvershootOptions& o, const mesh::SceneMesh& m, co
     ov.on = o.mode == scene::EffectMode::on || ov.stays >= o.auto_threshold;
     // The optimal SOR factor for an iteration whose spectral radius is `stays`.
     ov.omega = ov.on ? 2.0 / (1.0 + std::sqrt(1.0 - ov.stays * ov.stays)) : 1.0;
-    ov.why = fmt::format("{}: omega {:.3g}; {:.3g} of reflected light stays (mean reflectance "
-                         "{:.3g}, {:.3g} % escapes){}",
-                         ov.on ? "on" : "off", ov.omega, ov.stays, rho_mean, 100.0 * e,
-                         o.mode == scene::EffectMode::on ? ", forced on in [solver]" : "");
+    ov.why = fmt::format(
+        "{}: omega {:.3g}; {:.3g} of reflected light stays (mean reflectance "
+        "{:.3g}, {:.3g} % escapes){}",
+        ov.on ? "on" : "off", ov.omega, ov.stays, rho_mean, 100.0 * e,
+        o.mode == scene::EffectMode::on ? ", forced on in [solver]" : "");
     return ov;
 }
 
@@ -361,7 +366,8 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         s.closure_lm += coarse.closure_lm();
         s.coarse_shooters = coarse.shooters();
         add_interpolated(*lattice, coarse.node_H(), out.H);
-        for (std::size_t k = 0; k < out.virtual_H.size(); ++k) out.virtual_H[k] += coarse.virtual_H()[k];
+        for (std::size_t k = 0; k < out.virtual_H.size(); ++k)
+            out.virtual_H[k] += coarse.virtual_H()[k];
         const StageTimes ct = coarse.times();
         s.coarse_stage.projection += ct.projection;
         s.coarse_stage.form_factor += ct.form_factor;
@@ -382,14 +388,16 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
                            const std::vector<PointSource>& points, ShootingBackend& backend,
                            const SolveOptions& options, const BackendOptions& bo,
                            LatticeCache& two_level, bool refine_mesh,
-                           const std::function<double()>& escape_fraction,
-                           const Progress& progress, Solution& s) {
+                           const std::function<double()>& escape_fraction, const Progress& progress,
+                           Solution& s) {
     BandOutcome out;
     std::vector<double> reflected;  // sum w_c rho_c H_c per texel
     CompensatedSum sums[4];         // emitted, absorbed, escaped, unshot
     for (int channel : {1, 0, 2}) {
         const bool first = channel == 1;  // green refines the mesh for all three
-        const auto make = [&](const mesh::SceneMesh& mm) { return make_band(c, mm, plan, channel); };
+        const auto make = [&](const mesh::SceneMesh& mm) {
+            return make_band(c, mm, plan, channel);
+        };
         BandOutcome ch = shoot_band(make, m, receivers, points, backend, options, bo, two_level,
                                     refine_mesh && first, escape_fraction, progress, s);
         const double w = scene::kLuminousWeights[channel];
@@ -403,7 +411,8 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
             out.H[t] += w * ch.H[t];
             reflected[t] += w * ch.band.rho[t] * ch.H[t];
         }
-        for (std::size_t k = 0; k < ch.virtual_H.size(); ++k) out.virtual_H[k] += w * ch.virtual_H[k];
+        for (std::size_t k = 0; k < ch.virtual_H.size(); ++k)
+            out.virtual_H[k] += w * ch.virtual_H[k];
         sums[0].add(w * ch.energy.emitted_lm);
         sums[1].add(w * ch.energy.absorbed_lm);
         sums[2].add(w * ch.energy.escaped_lm);
@@ -423,9 +432,9 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
 
 }  // namespace
 
-Solution solve(const scene::Case& c, mesh::SceneMesh& m,
-               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
-               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
+Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
+               const EffectPlan& plan, ShootingBackend& backend, const SolveOptions& options,
+               const Progress& progress) {
     Solution s;
     s.patches_start = m.patches.size();
     const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
@@ -459,9 +468,9 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     BandOutcome light;
     {
         light.band = visible(m);
-        const bool any = !points.empty() ||
-                         std::any_of(light.band.emission.begin(), light.band.emission.end(),
-                                     [](double e) { return e > 0.0; });
+        const bool any =
+            !points.empty() || std::any_of(light.band.emission.begin(), light.band.emission.end(),
+                                           [](double e) { return e > 0.0; });
         if (any && !plan.colour.on) {
             light = shoot_band(visible, m, receivers, points, backend, options, bo, two_level,
                                refine_left, escape_fraction, progress, s);
@@ -516,9 +525,11 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     EXITANCE_CHECK(light.H.size() == m.texels.size() && light.virtual_H.size() == receivers.size(),
                    "the visible band's results do not match the mesh and the receivers");
     if constexpr (kExitanceExpensiveChecks) {
-        for (const double h : light.H) EXITANCE_EXPENSIVE_CHECK(std::isfinite(h), "a texel's irradiance is not finite");
+        for (const double h : light.H)
+            EXITANCE_EXPENSIVE_CHECK(std::isfinite(h), "a texel's irradiance is not finite");
         for (const double h : light.virtual_H) {
-            EXITANCE_EXPENSIVE_CHECK(std::isfinite(h), "a grid point's or sensor's irradiance is not finite");
+            EXITANCE_EXPENSIVE_CHECK(std::isfinite(h),
+                                     "a grid point's or sensor's irradiance is not finite");
         }
     }
     s.texel_H = std::move(light.H);
@@ -551,8 +562,8 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m,
     }
     if (!cvs.empty()) {
         std::sort(cvs.begin(), cvs.end());
-        const std::size_t k = std::min(cvs.size() - 1,
-                                       static_cast<std::size_t>(std::ceil(0.95 * cvs.size())) - 1);
+        const std::size_t k =
+            std::min(cvs.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * cvs.size())) - 1);
         s.patch_density_cv_p95 = cvs[k];
     }
     for (std::size_t g = 0; g < grids.size(); ++g) {

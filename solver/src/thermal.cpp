@@ -9,7 +9,9 @@
 namespace exitance::solver {
 namespace {
 
-double emissive_power(double T) { return kSigma * T * T * T * T; }
+double emissive_power(double T) {
+    return kSigma * T * T * T * T;
+}
 
 /// The temperature whose emission eps sigma T^4 is `emission`; 0 K where the given flux takes
 /// away more than the surface receives (no radiative temperature can hold it).
@@ -21,9 +23,12 @@ double temperature_of(double emission, double eps) {
 
 const char* to_string(ThermalCondition c) {
     switch (c) {
-        case ThermalCondition::temperature: return "temperature";
-        case ThermalCondition::heat_flux: return "heat_flux";
-        case ThermalCondition::reradiating: return "reradiating";
+        case ThermalCondition::temperature:
+            return "temperature";
+        case ThermalCondition::heat_flux:
+            return "heat_flux";
+        case ThermalCondition::reradiating:
+            return "reradiating";
     }
     return "?";
 }
@@ -111,9 +116,10 @@ void thermal_results(const scene::Case& c, const mesh::SceneMesh& m, const Band&
         tp.irradiance_W_m2 = h.value() / pa.area_m2;
         tp.radiosity_W_m2 = j.value() / pa.area_m2;
         const double eps = c.materials[static_cast<std::size_t>(r.material)].emissivity;
-        tp.temperature_K = r.bc.temperature_K
-                               ? *r.bc.temperature_K
-                               : temperature_of(tp.radiosity_W_m2 - (1.0 - eps) * tp.irradiance_W_m2, eps);
+        tp.temperature_K =
+            r.bc.temperature_K
+                ? *r.bc.temperature_K
+                : temperature_of(tp.radiosity_W_m2 - (1.0 - eps) * tp.irradiance_W_m2, eps);
     }
     // Per named surface, in first-seen order.
     std::map<std::string, std::size_t> index;
@@ -162,7 +168,8 @@ void thermal_results(const scene::Case& c, const mesh::SceneMesh& m, const Band&
     // In a closed scene nothing should reach the environment: what escaped is an error.
     const double to_environment = out.closed ? 0.0 : out.energy.escaped_lm;
     CompensatedSum gross;
-    for (std::size_t t = 0; t < nt; ++t) gross.add(std::abs(band.emission[t]) * m.texels.area_m2[t]);
+    for (std::size_t t = 0; t < nt; ++t)
+        gross.add(std::abs(band.emission[t]) * m.texels.area_m2[t]);
     const double scale = std::max(largest, 1e-9 * gross.value());
     out.balance_error = scale > 0.0 ? std::abs(out.net_heat_W - to_environment) / scale : 0.0;
 }

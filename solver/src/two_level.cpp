@@ -51,7 +51,9 @@ constexpr double kJacobiX[2] = {0.15505102572168219, 0.64494897427831781};
 constexpr double kJacobiW[2] = {0.31804138174397717, 0.18195861825602283};
 
 /// Where i lies between lattice lines lo and hi (0 where they coincide).
-double fraction(int i, int lo, int hi) { return hi > lo ? double(i - lo) / double(hi - lo) : 0.0; }
+double fraction(int i, int lo, int hi) {
+    return hi > lo ? double(i - lo) / double(hi - lo) : 0.0;
+}
 
 template <class Fn>
 void parallel_range(std::size_t n, Fn&& fn) {
@@ -71,8 +73,13 @@ struct CoarseTransport::Impl {
     Impl(const mesh::SceneMesh& mesh, std::shared_ptr<const CoarseLattice> lattice,
          const mesh::VirtualReceivers& receivers, const Band& band, const BackendOptions& options,
          const CoarseOptions& coarse_options)
-        : m(mesh), L(std::move(lattice)), recv(receivers), opt(options), co(coarse_options),
-          scene(m.occluders, RTC_BUILD_QUALITY_HIGH), offset(ray_offset(m)) {
+        : m(mesh),
+          L(std::move(lattice)),
+          recv(receivers),
+          opt(options),
+          co(coarse_options),
+          scene(m.occluders, RTC_BUILD_QUALITY_HIGH),
+          offset(ray_offset(m)) {
         rays.emplace(scene.scene(), offset, opt.shadows, opt.shooter_samples);
         exchange = ExchangeTable::share(m, opt.pair_culling, opt.exchange);
         // Per node, where its reflected light goes (patch by patch: its texels are in texel
@@ -82,10 +89,13 @@ struct CoarseTransport::Impl {
         for (std::size_t n = 0; n < L->size(); ++n) {
             CompensatedSum absorbed;
             for (auto e = L->support_first[n]; e < L->support_first[n + 1]; ++e) {
-                const auto t = static_cast<std::size_t>(L->support_texel[static_cast<std::size_t>(e)]);
-                const double aw = m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]);
+                const auto t =
+                    static_cast<std::size_t>(L->support_texel[static_cast<std::size_t>(e)]);
+                const double aw =
+                    m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]);
                 const std::int32_t p = m.texels.patch[t];
-                if (refl_patch.size() == static_cast<std::size_t>(refl_first.back()) || refl_patch.back() != p) {
+                if (refl_patch.size() == static_cast<std::size_t>(refl_first.back()) ||
+                    refl_patch.back() != p) {
                     refl_patch.push_back(p);
                     refl_w.push_back(0.0);
                 }
@@ -111,19 +121,24 @@ struct CoarseTransport::Impl {
         const int region = L->region[n];
         const dvec3& nrm = m.regions[static_cast<std::size_t>(region)].normal;
         const double nf = opt.near_factor;
-        const auto front = [&](const dvec3& q) { return glm::dot(q - s.centroid, s.normal) > offset; };
+        const auto front = [&](const dvec3& q) {
+            return glm::dot(q - s.centroid, s.normal) > offset;
+        };
         const auto point = [&](const dvec3& q) { return point_form_factor(q, nrm, s); };
         const double size = std::sqrt(s.shape_area_m2) + L->radius[n];
         const dvec3 d = c - s.centroid;
         const double d2 = glm::dot(d, d);
         double sum = 0.0;
         if (d2 < kNearReach * kNearReach * size * size && L->whole[n] && d2 >= size * size) {
-            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(m.regions[static_cast<std::size_t>(region)].chart)];
+            const mesh::Chart& ch = m.charts[static_cast<std::size_t>(
+                m.regions[static_cast<std::size_t>(region)].chart)];
             const double k = L->stride;
             for (int ib = 0; ib < 4; ++ib) {
-                const double yb = (ib < 2 ? -1.0 : 1.0) * kJacobiX[ib % 2] * k, wb = kJacobiW[ib % 2];
+                const double yb = (ib < 2 ? -1.0 : 1.0) * kJacobiX[ib % 2] * k,
+                             wb = kJacobiW[ib % 2];
                 for (int ia = 0; ia < 4; ++ia) {
-                    const double xa = (ia < 2 ? -1.0 : 1.0) * kJacobiX[ia % 2] * k, wa = kJacobiW[ia % 2];
+                    const double xa = (ia < 2 ? -1.0 : 1.0) * kJacobiX[ia % 2] * k,
+                                 wa = kJacobiW[ia % 2];
                     sum += wa * wb * point(c + xa * ch.du + yb * ch.dv);
                 }
             }
@@ -134,33 +149,39 @@ struct CoarseTransport::Impl {
             // shooter (F steep, log-singular at a shared edge), its centroid beyond.
             const double cell_reach = std::sqrt(s.shape_area_m2);
             for (auto e = L->support_first[n]; e < L->support_first[n + 1]; ++e) {
-                const auto t = static_cast<std::size_t>(L->support_texel[static_cast<std::size_t>(e)]);
+                const auto t =
+                    static_cast<std::size_t>(L->support_texel[static_cast<std::size_t>(e)]);
                 const dvec3& r = m.texels.position[t];
                 if (!front(r)) continue;
                 const dvec3 rs = r - s.centroid;
                 double f = 0.0;
                 if (mesh::whole_cell(m, t) && glm::dot(rs, rs) < cell_reach * cell_reach) {
                     const mesh::Cell cell = mesh::texel_cell(m, t);
-                    f = cell_form_factor(cell.corner, cell.du, cell.dv, nrm, s, nf, kCoarseCellRule);
+                    f = cell_form_factor(cell.corner, cell.du, cell.dv, nrm, s, nf,
+                                         kCoarseCellRule);
                 } else {
                     f = point(r);
                 }
-                sum += m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]) * f;
+                sum +=
+                    m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]) * f;
             }
             return sum / L->weight[n];
         }
-        for (std::size_t q = 4 * n; q < 4 * n + 4; ++q) sum += L->quad_weight[q] * point(L->quad_point[q]);
+        for (std::size_t q = 4 * n; q < 4 * n + 4; ++q)
+            sum += L->quad_weight[q] * point(L->quad_point[q]);
         return sum;
     }
 
     /// The form factor from a point (normal n) to shooter s: 0 behind its plane, the 6-point
     /// Gauss rule far from it, the near/far rule of the backends within kGaussReach sqrt(A).
-    [[nodiscard]] double point_form_factor(const dvec3& q, const dvec3& n, const mesh::Patch& s) const {
+    [[nodiscard]] double point_form_factor(const dvec3& q, const dvec3& n,
+                                           const mesh::Patch& s) const {
         const dvec3 e = q - s.centroid;
         if (glm::dot(e, s.normal) <= offset) return 0.0;
         return glm::dot(e, e) > kGaussReach * kGaussReach * s.shape_area_m2
                    ? form_factor_gauss6(q, n, s.p, s.normal, s.shape_area_m2)
-                   : form_factor(q, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2, opt.near_factor);
+                   : form_factor(q, n, s.p, 3, s.centroid, s.normal, s.shape_area_m2,
+                                 opt.near_factor);
     }
 
     /// A coarse shooter: the patches of one region whose centroids fall in one square of side
@@ -169,11 +190,13 @@ struct CoarseTransport::Impl {
     struct Cluster {
         int region = -1;
         int first = 0, count = 0;  ///< its patches: members[first .. first + count)
-        int group_first[5] = {0, 0, 0, 0, 0};  ///< group g: members first + [group_first[g], group_first[g + 1])
-        dvec3 target[4];           ///< area-weighted centroid of each group's patch centroids
-        double group_radius[4] = {0.0, 0.0, 0.0, 0.0};  ///< from target to its farthest patch corner
+        int group_first[5] = {
+            0, 0, 0, 0, 0};  ///< group g: members first + [group_first[g], group_first[g + 1])
+        dvec3 target[4];     ///< area-weighted centroid of each group's patch centroids
+        double group_radius[4] = {0.0, 0.0, 0.0,
+                                  0.0};  ///< from target to its farthest patch corner
         dvec3 centroid{0.0};
-        double radius = 0.0;       ///< from centroid to its farthest patch corner
+        double radius = 0.0;  ///< from centroid to its farthest patch corner
     };
 
     void build_clusters() {
@@ -185,7 +208,8 @@ struct CoarseTransport::Impl {
                 const int p = reg.first_patch + k;
                 const dvec3 d = m.patches[static_cast<std::size_t>(p)].centroid - reg.origin;
                 keyed.push_back({{static_cast<long long>(std::floor(glm::dot(d, reg.u) / size)),
-                                  static_cast<long long>(std::floor(glm::dot(d, reg.v) / size))}, p});
+                                  static_cast<long long>(std::floor(glm::dot(d, reg.v) / size))},
+                                 p});
             }
             std::stable_sort(keyed.begin(), keyed.end(),
                              [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -207,8 +231,10 @@ struct CoarseTransport::Impl {
                 for (std::size_t k = a; k < b; ++k) {
                     const mesh::Patch& p = m.patches[static_cast<std::size_t>(keyed[k].second)];
                     const dvec3 d = p.centroid - c.centroid;
-                    group[(glm::dot(d, reg.u) > 0.0 ? 1 : 0) + (glm::dot(d, reg.v) > 0.0 ? 2 : 0)].push_back(keyed[k].second);
-                    for (const dvec3& v : p.p) c.radius = std::max(c.radius, glm::length(v - c.centroid));
+                    group[(glm::dot(d, reg.u) > 0.0 ? 1 : 0) + (glm::dot(d, reg.v) > 0.0 ? 2 : 0)]
+                        .push_back(keyed[k].second);
+                    for (const dvec3& v : p.p)
+                        c.radius = std::max(c.radius, glm::length(v - c.centroid));
                 }
                 for (int g = 0; g < 4; ++g) {
                     c.group_first[g] = static_cast<int>(members.size()) - c.first;
@@ -216,13 +242,15 @@ struct CoarseTransport::Impl {
                     double ga = 0.0;
                     for (int p : group[g]) {
                         members.push_back(p);
-                        t += m.patches[static_cast<std::size_t>(p)].shape_area_m2 * m.patches[static_cast<std::size_t>(p)].centroid;
+                        t += m.patches[static_cast<std::size_t>(p)].shape_area_m2 *
+                             m.patches[static_cast<std::size_t>(p)].centroid;
                         ga += m.patches[static_cast<std::size_t>(p)].shape_area_m2;
                     }
                     c.target[g] = ga > 0.0 ? t / ga : c.centroid;
                     for (int p : group[g]) {
                         for (const dvec3& v : m.patches[static_cast<std::size_t>(p)].p) {
-                            c.group_radius[g] = std::max(c.group_radius[g], glm::length(v - c.target[g]));
+                            c.group_radius[g] =
+                                std::max(c.group_radius[g], glm::length(v - c.target[g]));
                         }
                     }
                 }
@@ -257,7 +285,8 @@ struct CoarseTransport::Impl {
             double w = 0.0, wabs = 0.0;
             dvec3 mean(0.0);
             for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
-                const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])];
+                const mesh::Patch& p = m.patches[static_cast<std::size_t>(
+                    members[static_cast<std::size_t>(c.first + k)])];
                 const double f = src.dB[k] * p.shape_area_m2;
                 w += f;
                 wabs += std::abs(f);
@@ -269,7 +298,8 @@ struct CoarseTransport::Impl {
             mean /= w;
             double suu = 0.0, suv = 0.0, svv = 0.0;
             for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
-                const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])];
+                const mesh::Patch& p = m.patches[static_cast<std::size_t>(
+                    members[static_cast<std::size_t>(c.first + k)])];
                 const double f = src.dB[k] * p.shape_area_m2 / w;
                 const auto add = [&](const dvec3& d, double weight) {
                     const double du = glm::dot(d, reg.u), dv = glm::dot(d, reg.v);
@@ -282,7 +312,8 @@ struct CoarseTransport::Impl {
             }
             // Principal axes of the 2 x 2 covariance; points at +-sqrt(2) sigma along each.
             const double half = 0.5 * (suu - svv), root = std::sqrt(half * half + suv * suv);
-            const double l1 = std::max(0.0, 0.5 * (suu + svv) + root), l2 = std::max(0.0, 0.5 * (suu + svv) - root);
+            const double l1 = std::max(0.0, 0.5 * (suu + svv) + root),
+                         l2 = std::max(0.0, 0.5 * (suu + svv) - root);
             const double angle = 0.5 * std::atan2(2.0 * suv, suu - svv);
             const dvec3 e1 = std::cos(angle) * reg.u + std::sin(angle) * reg.v;
             const dvec3 e2 = -std::sin(angle) * reg.u + std::cos(angle) * reg.v;
@@ -316,7 +347,8 @@ struct CoarseTransport::Impl {
         double F[4] = {0.0, 0.0, 0.0, 0.0};
         for (int g = 0; g < 4; ++g) {
             const dvec3 e = q - c.target[g];
-            if (src.far[g] && glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
+            if (src.far[g] &&
+                glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
                 double sum = 0.0;
                 for (int r = 0; r < nr; ++r) {
                     double k = 0.0;
@@ -328,7 +360,8 @@ struct CoarseTransport::Impl {
             }
             for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
                 if (src.dB[k] == 0.0) continue;
-                F[g] += src.dB[k] * ff(m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + k)])]);
+                F[g] += src.dB[k] * ff(m.patches[static_cast<std::size_t>(
+                                        members[static_cast<std::size_t>(c.first + k)])]);
             }
         }
         if (!opt.shadows) return F[0] + F[1] + F[2] + F[3];
@@ -336,7 +369,8 @@ struct CoarseTransport::Impl {
         double sum = 0.0;
         for (int g = 0; g < 4; ++g) {
             if (F[g] == 0.0) continue;
-            const bool seen = glm::dot(c.target[g] - org, n) <= 0.0 || rays->clear(org, c.target[g], true);
+            const bool seen =
+                glm::dot(c.target[g] - org, n) <= 0.0 || rays->clear(org, c.target[g], true);
             sum += seen ? F[g] : 0.0;
         }
         return sum;
@@ -350,12 +384,14 @@ struct CoarseTransport::Impl {
         const dvec3& ns = m.regions[static_cast<std::size_t>(c.region)].normal;
         const dvec3 org = q + offset * n;
         const auto seen = [&](const dvec3& target) {
-            return !opt.shadows || glm::dot(target - org, n) <= 0.0 || rays->clear(org, target, true);
+            return !opt.shadows || glm::dot(target - org, n) <= 0.0 ||
+                   rays->clear(org, target, true);
         };
         double sum = 0.0;
         for (int g = 0; g < 4; ++g) {
             const dvec3 e = q - c.target[g];
-            if (src.far[g] && glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
+            if (src.far[g] &&
+                glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
                 double k = 0.0;
                 for (const dvec3& y : src.point[g]) k += point_kernel(q, n, y, ns);
                 if (k > 0.0 && seen(c.target[g])) sum += 0.25 * src.flux[g] * k;
@@ -363,7 +399,8 @@ struct CoarseTransport::Impl {
             }
             for (int i = c.group_first[g]; i < c.group_first[g + 1]; ++i) {
                 if (src.dB[i] == 0.0) continue;
-                const mesh::Patch& p = m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + i)])];
+                const mesh::Patch& p = m.patches[static_cast<std::size_t>(
+                    members[static_cast<std::size_t>(c.first + i)])];
                 const double f = point_form_factor(q, n, p);
                 if (f != 0.0 && seen(p.centroid)) sum += src.dB[i] * f;
             }
@@ -382,7 +419,8 @@ struct CoarseTransport::Impl {
 
     [[nodiscard]] int node_at(int region, int a, int b) const {
         const auto r = static_cast<std::size_t>(region);
-        return L->slot_node[static_cast<std::size_t>(L->slot_base[r] + std::int64_t(b) * L->columns[r] + a)];
+        return L->slot_node[static_cast<std::size_t>(L->slot_base[r] +
+                                                     std::int64_t(b) * L->columns[r] + a)];
     }
 
     const mesh::SceneMesh& m;
@@ -404,11 +442,12 @@ struct CoarseTransport::Impl {
     std::vector<long long> stamp;
     long long shot = 0;
 
-    long long fill_accepted(const std::vector<Block>& accepted, long long evaluated, long long filled,
-                            std::vector<std::int32_t>& touched);
+    long long fill_accepted(const std::vector<Block>& accepted, long long evaluated,
+                            long long filled, std::vector<std::int32_t>& touched);
 };
 
-CoarseTransport::CoarseTransport(const mesh::SceneMesh& m, std::shared_ptr<const CoarseLattice> lattice,
+CoarseTransport::CoarseTransport(const mesh::SceneMesh& m,
+                                 std::shared_ptr<const CoarseLattice> lattice,
                                  const mesh::VirtualReceivers& receivers, const Band& band,
                                  const BackendOptions& options, const CoarseOptions& coarse)
     : impl_(std::make_unique<Impl>(m, std::move(lattice), receivers, band, options, coarse)) {
@@ -425,7 +464,9 @@ void CoarseTransport::set_unshot(std::vector<double> patch_flux) {
     impl_->unshot = std::move(patch_flux);
 }
 
-std::size_t CoarseTransport::shooters() const { return impl_->clusters.size(); }
+std::size_t CoarseTransport::shooters() const {
+    return impl_->clusters.size();
+}
 
 std::pair<int, double> CoarseTransport::select_shooter() const {
     const Impl& im = *impl_;
@@ -434,7 +475,8 @@ std::pair<int, double> CoarseTransport::select_shooter() const {
     for (std::size_t c = 0; c < im.clusters.size(); ++c) {
         double sum = 0.0;
         for (auto k = im.clusters[c].first; k < im.clusters[c].first + im.clusters[c].count; ++k) {
-            sum += std::abs(im.unshot[static_cast<std::size_t>(im.members[static_cast<std::size_t>(k)])]);
+            sum += std::abs(
+                im.unshot[static_cast<std::size_t>(im.members[static_cast<std::size_t>(k)])]);
         }
         if (sum > flux) {
             flux = sum;
@@ -464,8 +506,11 @@ ShotTally CoarseTransport::shoot(int shooter, double omega) {
         if (!(sign > 0.0 ? positive : negative)) continue;
         CompensatedSum shot_flux;
         for (int k = 0; k < cl.count; ++k) {
-            const auto p = static_cast<std::size_t>(im.members[static_cast<std::size_t>(cl.first + k)]);
-            const double f = phi[static_cast<std::size_t>(k)] * sign > 0.0 ? phi[static_cast<std::size_t>(k)] : 0.0;
+            const auto p =
+                static_cast<std::size_t>(im.members[static_cast<std::size_t>(cl.first + k)]);
+            const double f = phi[static_cast<std::size_t>(k)] * sign > 0.0
+                                 ? phi[static_cast<std::size_t>(k)]
+                                 : 0.0;
             shot_flux.add(f);
             im.member_dB[static_cast<std::size_t>(k)] = f / im.m.patches[p].shape_area_m2;
         }
@@ -483,15 +528,20 @@ ShotTally CoarseTransport::shoot(int shooter, double omega) {
 /// that is 1 there and 0 on the block's edges, so the field stays continuous. Nodes stamped
 /// `evaluated` keep their computed value; the others are stamped `filled` and added to
 /// `touched` once. Returns how many were filled.
-long long CoarseTransport::Impl::fill_accepted(const std::vector<Block>& accepted, long long evaluated,
-                                               long long filled, std::vector<std::int32_t>& touched) {
+long long CoarseTransport::Impl::fill_accepted(const std::vector<Block>& accepted,
+                                               long long evaluated, long long filled,
+                                               std::vector<std::int32_t>& touched) {
     long long count = 0;
     for (const Impl::Block& bl : accepted) {
-        const auto h = [&](int a, int b) { return dH[static_cast<std::size_t>(node_at(bl.region, a, b))]; };
-        const double h00 = h(bl.a0, bl.b0), h10 = h(bl.a1, bl.b0), h01 = h(bl.a0, bl.b1), h11 = h(bl.a1, bl.b1);
+        const auto h = [&](int a, int b) {
+            return dH[static_cast<std::size_t>(node_at(bl.region, a, b))];
+        };
+        const double h00 = h(bl.a0, bl.b0), h10 = h(bl.a1, bl.b0), h01 = h(bl.a0, bl.b1),
+                     h11 = h(bl.a1, bl.b1);
         const int am = (bl.a0 + bl.a1) / 2, bm = (bl.b0 + bl.b1) / 2;
         const auto bilinear = [&](double fx, double fy) {
-            return (1 - fx) * (1 - fy) * h00 + fx * (1 - fy) * h10 + (1 - fx) * fy * h01 + fx * fy * h11;
+            return (1 - fx) * (1 - fy) * h00 + fx * (1 - fy) * h10 + (1 - fx) * fy * h01 +
+                   fx * fy * h11;
         };
         const double cx = fraction(am, bl.a0, bl.a1), cy = fraction(bm, bl.b0, bl.b1);
         const auto tent = [](double f, double c, bool wide) {
@@ -508,7 +558,8 @@ long long CoarseTransport::Impl::fill_accepted(const std::vector<Block>& accepte
                 if (st == evaluated) continue;
                 const double fx = fraction(a, bl.a0, bl.a1);
                 dH[static_cast<std::size_t>(n)] =
-                    bilinear(fx, fy) + bump * tent(fx, cx, bl.a1 - bl.a0 > 1) * tent(fy, cy, bl.b1 - bl.b0 > 1);
+                    bilinear(fx, fy) +
+                    bump * tent(fx, cx, bl.a1 - bl.a0 > 1) * tent(fy, cy, bl.b1 - bl.b0 > 1);
                 if (st != filled) {
                     st = filled;
                     touched.push_back(n);
@@ -557,9 +608,10 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
         const auto t0 = std::chrono::steady_clock::now();
         parallel_range(todo.size(), [&](std::size_t q) {
             const auto n = static_cast<std::size_t>(todo[q]);
-            im.dH[n] = im.receive(src, L.position[n], im.node_normal(n),
-                                  [&](const mesh::Patch& p) { return im.node_form_factor(n, p); },
-                                  &L.quad_point[4 * n], &L.quad_weight[4 * n], 4);
+            im.dH[n] = im.receive(
+                src, L.position[n], im.node_normal(n),
+                [&](const mesh::Patch& p) { return im.node_form_factor(n, p); },
+                &L.quad_point[4 * n], &L.quad_weight[4 * n], 4);
         });
         times_.form_factor += seconds_since(t0);
         evaluated_ += static_cast<long long>(todo.size());
@@ -569,16 +621,20 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
         for (const Impl::Block& bl : blocks) {
             if (bl.a1 - bl.a0 <= 1 && bl.b1 - bl.b0 <= 1) continue;  // every node a corner
             const int am = (bl.a0 + bl.a1) / 2, bm = (bl.b0 + bl.b1) / 2;
-            const int c00 = im.node_at(bl.region, bl.a0, bl.b0), c10 = im.node_at(bl.region, bl.a1, bl.b0);
-            const int c01 = im.node_at(bl.region, bl.a0, bl.b1), c11 = im.node_at(bl.region, bl.a1, bl.b1);
+            const int c00 = im.node_at(bl.region, bl.a0, bl.b0),
+                      c10 = im.node_at(bl.region, bl.a1, bl.b0);
+            const int c01 = im.node_at(bl.region, bl.a0, bl.b1),
+                      c11 = im.node_at(bl.region, bl.a1, bl.b1);
             const int cm = im.node_at(bl.region, am, bm);
             bool accept = c00 >= 0 && c10 >= 0 && c01 >= 0 && c11 >= 0 && cm >= 0;
             if (accept) {
                 const auto h = [&](int n) { return im.dH[static_cast<std::size_t>(n)]; };
                 const auto pos = [&](int n) { return L.position[static_cast<std::size_t>(n)]; };
-                const double diagonal = std::max(glm::length(pos(c11) - pos(c00)), glm::length(pos(c10) - pos(c01)));
+                const double diagonal =
+                    std::max(glm::length(pos(c11) - pos(c00)), glm::length(pos(c10) - pos(c01)));
                 const dvec3 centre = 0.25 * (pos(c00) + pos(c10) + pos(c01) + pos(c11));
-                const double distance = glm::length(centre - cl.centroid) - 0.5 * diagonal - cl.radius;
+                const double distance =
+                    glm::length(centre - cl.centroid) - 0.5 * diagonal - cl.radius;
                 const double fx = fraction(am, bl.a0, bl.a1), fy = fraction(bm, bl.b0, bl.b1);
                 const double predicted = (1 - fx) * (1 - fy) * h(c00) + fx * (1 - fy) * h(c10) +
                                          (1 - fx) * fy * h(c01) + fx * fy * h(c11);
@@ -618,7 +674,8 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
     if (co.closed) {
         CompensatedSum raw;
         for (const std::int32_t node : touched) {
-            raw.add(im.dH[static_cast<std::size_t>(node)] * L.weight[static_cast<std::size_t>(node)]);
+            raw.add(im.dH[static_cast<std::size_t>(node)] *
+                    L.weight[static_cast<std::size_t>(node)]);
         }
         const double shot = shot_flux.value();
         if (raw.value() != 0.0 && shot / raw.value() > 0.0) {

@@ -48,7 +48,8 @@ std::vector<ChartImage> chart_images(const mesh::SceneMesh& m, const Solution& s
             const mesh::Patch& pa = m.patches[static_cast<std::size_t>(p)];
             for (int k = 0; k < pa.texel_count; ++k) {
                 const auto t = static_cast<std::size_t>(pa.first_texel + k);
-                const std::size_t q = std::size_t(m.texels.j[t] + 1) * std::size_t(w) + std::size_t(m.texels.i[t] + 1);
+                const std::size_t q = std::size_t(m.texels.j[t] + 1) * std::size_t(w) +
+                                      std::size_t(m.texels.i[t] + 1);
                 img.B[q] = static_cast<float>(s.texel_B[t]);
                 known[q] = 1;
             }
@@ -67,7 +68,8 @@ std::vector<ChartImage> chart_images(const mesh::SceneMesh& m, const Solution& s
                         for (int dx = -1; dx <= 1; ++dx) {
                             const int xx = x + dx, yy = y + dy;
                             if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-                            const std::size_t o = std::size_t(yy) * std::size_t(w) + std::size_t(xx);
+                            const std::size_t o =
+                                std::size_t(yy) * std::size_t(w) + std::size_t(xx);
                             if (known[o]) {
                                 sum += img.B[o];
                                 ++n;
@@ -89,7 +91,8 @@ std::vector<ChartImage> chart_images(const mesh::SceneMesh& m, const Solution& s
 
 double sample(const ChartImage& img, double s, double t) {
     // Cell centres sit at (i + 0.5, j + 0.5); clamp into the ring.
-    const double x = std::clamp(s - 0.5, -1.0, double(img.nu)), y = std::clamp(t - 0.5, -1.0, double(img.nv));
+    const double x = std::clamp(s - 0.5, -1.0, double(img.nu)),
+                 y = std::clamp(t - 0.5, -1.0, double(img.nv));
     const int i = std::min(static_cast<int>(std::floor(x)), img.nu - 1);
     const int j = std::min(static_cast<int>(std::floor(y)), img.nv - 1);
     const double fx = x - i, fy = y - j;
@@ -98,7 +101,8 @@ double sample(const ChartImage& img, double s, double t) {
 }
 
 void chart_coords(const mesh::SceneMesh& m, int region, const glm::dvec3& p, double& s, double& t) {
-    const mesh::Chart& ch = m.charts[static_cast<std::size_t>(m.regions[static_cast<std::size_t>(region)].chart)];
+    const mesh::Chart& ch =
+        m.charts[static_cast<std::size_t>(m.regions[static_cast<std::size_t>(region)].chart)];
     const glm::dvec3 d = p - ch.origin;
     s = glm::dot(d, ch.du) / glm::dot(ch.du, ch.du);
     t = glm::dot(d, ch.dv) / glm::dot(ch.dv, ch.dv);
@@ -149,11 +153,13 @@ ViewImage render_view_cpu(const scene::View& v, const mesh::SceneMesh& m,
             // The hit on the region's own plane, in double.
             const mesh::Region& r = m.regions[static_cast<std::size_t>(region)];
             const double t = glm::dot(r.origin - cam.eye, r.normal) / glm::dot(d, r.normal);
-            const glm::dvec3 p = cam.eye + (std::isfinite(t) && t > 0 ? t : double(rh.ray.tfar)) * d;
+            const glm::dvec3 p =
+                cam.eye + (std::isfinite(t) && t > 0 ? t : double(rh.ray.tfar)) * d;
             double s = 0.0, tt = 0.0;
             chart_coords(m, region, p, s, tt);
             img.luminance[std::size_t(y) * std::size_t(v.width) + std::size_t(x)] =
-                static_cast<float>(sample(charts[static_cast<std::size_t>(region)], s, tt) / std::numbers::pi);
+                static_cast<float>(sample(charts[static_cast<std::size_t>(region)], s, tt) /
+                                   std::numbers::pi);
         }
     });
     rtcReleaseScene(scene);

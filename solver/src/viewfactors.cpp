@@ -60,7 +60,8 @@ ViewFactors view_factors(const mesh::SceneMesh& m, ShootingBackend& backend,
             if (side_of[static_cast<std::size_t>(p.region)] != i) continue;
             shot.add(p.shape_area_m2);
             for (int k = 0; k < p.texel_count; ++k) {
-                band.emission[static_cast<std::size_t>(p.first_texel + k)] = p.shape_area_m2 / p.area_m2;
+                band.emission[static_cast<std::size_t>(p.first_texel + k)] =
+                    p.shape_area_m2 / p.area_m2;
             }
         }
         backend.upload(m, none, band, options);
@@ -75,7 +76,8 @@ ViewFactors view_factors(const mesh::SceneMesh& m, ShootingBackend& backend,
         backend.read_irradiance(H, vH);
         std::vector<CompensatedSum> arrived(n);
         for (std::size_t t = 0; t < m.texels.size(); ++t) {
-            arrived[side_of[static_cast<std::size_t>(m.texels.region[t])]].add(H[t] * m.texels.area_m2[t]);
+            arrived[side_of[static_cast<std::size_t>(m.texels.region[t])]].add(H[t] *
+                                                                               m.texels.area_m2[t]);
         }
         // What left surface i is unit exitance over its shooting triangles. A triangle smaller
         // than a texel may own none and not shoot (mesh/ warns); the row is then that of the

@@ -16,7 +16,8 @@ namespace {
 TEST(Backends, TheCaseParserTakesExactlyAutoAndTheTablesNames) {
     const std::string office = testing::case_path("office/office.toml");
     for (const app::BackendKind& k : app::backend_kinds()) {
-        const scene::Case c = scene::load_case(office, {{"solver.backend", std::string("\"") + k.name + "\""}});
+        const scene::Case c =
+            scene::load_case(office, {{"solver.backend", std::string("\"") + k.name + "\""}});
         EXPECT_EQ(c.solver.backend, k.name);
     }
     EXPECT_EQ(scene::load_case(office, {{"solver.backend", "\"auto\""}}).solver.backend, "auto");
@@ -26,7 +27,8 @@ TEST(Backends, TheCaseParserTakesExactlyAutoAndTheTablesNames) {
     } catch (const scene::InputError& e) {
         // The message lists what the parser takes: "auto" and each of the table's names.
         const std::string what = e.what();
-        const std::string list = what.substr(what.find("must be"), what.find("got") - what.find("must be"));
+        const std::string list =
+            what.substr(what.find("must be"), what.find("got") - what.find("must be"));
         const auto quotes = std::count(list.begin(), list.end(), '"');
         EXPECT_NE(what.find("\"auto\""), std::string::npos) << what;
         for (const app::BackendKind& k : app::backend_kinds()) {

@@ -68,11 +68,13 @@ std::string validation(const std::string& name) {
 }
 
 TEST_F(Cli, BadReflectanceExitsTwoNamesTheLineAndWritesNothing) {
-    const std::string c = write("range.toml", "name = \"x\"\n[[material]]\nname = \"m\"\nreflectance = 1.2\n");
+    const std::string c =
+        write("range.toml", "name = \"x\"\n[[material]]\nname = \"m\"\nreflectance = 1.2\n");
     const Result r = exitance("solve " + c + " --out " + (dir_ / "out").string());
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find(c + ":4:15: error: reflectance of material 'm' must be in [0, 1), got 1.2"),
-              std::string::npos)
+    EXPECT_NE(
+        r.output.find(c + ":4:15: error: reflectance of material 'm' must be in [0, 1), got 1.2"),
+        std::string::npos)
         << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
@@ -86,8 +88,8 @@ TEST_F(Cli, SyntaxErrorExitsTwoWithFileLineCol) {
 }
 
 TEST_F(Cli, UnknownOverrideKeyExitsTwoWithSuggestion) {
-    const Result r = exitance("check " + validation("v1_point_source.toml") +
-                              " --set solver.texel_size=0.1");
+    const Result r =
+        exitance("check " + validation("v1_point_source.toml") + " --set solver.texel_size=0.1");
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("did you mean 'texel_size_m'?"), std::string::npos) << r.output;
 }
@@ -97,7 +99,8 @@ TEST_F(Cli, UsageErrorsExitTwo) {
     const Result unknown = exitance("frobnicate");
     EXPECT_EQ(unknown.code, 2);
     EXPECT_NE(unknown.output.find("unknown command 'frobnicate' (commands: solve, check"),
-              std::string::npos) << unknown.output;
+              std::string::npos)
+        << unknown.output;
     EXPECT_EQ(exitance("solve").code, 2);
     const Result threads = exitance("solve x.toml --threads 0");
     EXPECT_EQ(threads.code, 2);
@@ -109,18 +112,20 @@ TEST_F(Cli, UsageErrorsExitTwo) {
 constexpr const char* kNoEgl = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl.json ";
 
 TEST_F(Cli, ForcedGlBackendThatCannotRunExitsOne) {
-    const Result r = exitance("solve " + validation("v1_point_source.toml") + " --backend gl --out " +
-                              (dir_ / "out").string(), kNoEgl);
+    const Result r = exitance("solve " + validation("v1_point_source.toml") +
+                                  " --backend gl --out " + (dir_ / "out").string(),
+                              kNoEgl);
     EXPECT_EQ(r.code, 1) << r.output;
     EXPECT_NE(r.output.find("backend gl: no headless OpenGL 4.5 context could be made"),
-              std::string::npos) << r.output;
+              std::string::npos)
+        << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "out" / "summary.json"));
 }
 
 TEST_F(Cli, AutoBackendFallsBackToCpuAndSaysWhy) {
     const fs::path out = dir_ / "out";
-    const Result r = exitance("solve " + validation("v1_point_source.toml") + " --quiet --out " +
-                              out.string(), kNoEgl);
+    const Result r = exitance(
+        "solve " + validation("v1_point_source.toml") + " --quiet --out " + out.string(), kNoEgl);
     ASSERT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("auto: cpu, since no headless OpenGL 4.5 context"), std::string::npos)
         << r.output;
@@ -185,16 +190,20 @@ TEST_F(Cli, ThermalSolveAddsTheThermalColumnsAndSummary) {
     const auto j = nlohmann::json::parse(read(out / "summary.json"));
     EXPECT_EQ(j["effects"]["thermal"]["on"], true);
     EXPECT_NEAR(j["thermal"]["surfaces"]["hot"]["temperature_K"].get<double>(), 1000.0, 1e-9);
-    EXPECT_NEAR(j["thermal"]["surfaces"]["cold"]["net_heat_W"].get<double>(), -11330.8, 0.01 * 11330.8);
+    EXPECT_NEAR(j["thermal"]["surfaces"]["cold"]["net_heat_W"].get<double>(), -11330.8,
+                0.01 * 11330.8);
     EXPECT_LT(j["thermal"]["balance_error"].get<double>(), 1e-3);
     // The net heat column sums to the surfaces' (every patch row carries its share).
     std::ifstream in(out / "patches.csv");
     std::string line;
     std::getline(in, line);
     double sum = 0;
-    while (std::getline(in, line)) sum += std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
-    EXPECT_NEAR(sum, j["thermal"]["surfaces"]["cold"]["net_heat_W"].get<double>() +
-                         j["thermal"]["surfaces"]["hot"]["net_heat_W"].get<double>(), 1e-6 * 56703.7);
+    while (std::getline(in, line))
+        sum += std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+    EXPECT_NEAR(sum,
+                j["thermal"]["surfaces"]["cold"]["net_heat_W"].get<double>() +
+                    j["thermal"]["surfaces"]["hot"]["net_heat_W"].get<double>(),
+                1e-6 * 56703.7);
 }
 
 TEST_F(Cli, IllPosedThermalCaseExitsTwoAndWritesNothing) {
@@ -210,7 +219,8 @@ heat_flux_W_m2 = 10.0
     const fs::path out = dir_ / "out";
     const Result r = exitance("solve " + c + " --backend cpu --quiet --out " + out.string());
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find("closed.toml:8:1: error: the thermal band is ill-posed"), std::string::npos)
+    EXPECT_NE(r.output.find("closed.toml:8:1: error: the thermal band is ill-posed"),
+              std::string::npos)
         << r.output;
     EXPECT_FALSE(fs::exists(out));
     EXPECT_EQ(exitance("check " + c).code, 2);
@@ -233,10 +243,11 @@ material = "foil"
 temperature_K = 400.0
 )");
     const fs::path out = dir_ / "out";
-    const Result r = exitance("solve " + c + " --backend cpu --quiet --set solver.max_shots=100 --out " +
-                              out.string());
+    const Result r = exitance(
+        "solve " + c + " --backend cpu --quiet --set solver.max_shots=100 --out " + out.string());
     EXPECT_EQ(r.code, 3) << r.output;
-    EXPECT_NE(r.output.find("the thermal band stopped at max_shots = 100"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("the thermal band stopped at max_shots = 100"), std::string::npos)
+        << r.output;
     EXPECT_NE(r.output.find("(material 'foil', "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("foil.toml:9:1)"), std::string::npos) << r.output;  // its emissivity
     const auto j = nlohmann::json::parse(read(out / "summary.json"));
@@ -262,14 +273,17 @@ TEST_F(Cli, ViewfactorsWritesTheMatrix) {
 
 TEST_F(Cli, SweepWritesOneRowPerSettingAndThePlot) {
     const fs::path out = dir_ / "out";
-    const Result r = exitance("sweep " + validation("v3_area_source.toml") + " --backend cpu --out " +
-                              out.string());
+    const Result r = exitance("sweep " + validation("v3_area_source.toml") +
+                              " --backend cpu --out " + out.string());
     ASSERT_EQ(r.code, 0) << r.output;
     std::ifstream csv(out / "sweep.csv");
     std::string line;
     std::getline(csv, line);
     EXPECT_EQ(line.rfind("setting,texel_size_m,patch_size_m,converge,time_s,shots,max_rel_error,"
-                         "mean_rel_error", 0), 0u) << line;
+                         "mean_rel_error",
+                         0),
+              0u)
+        << line;
     int rows = 0;
     while (std::getline(csv, line)) ++rows;
     EXPECT_EQ(rows, 10);  // draft to high; V3 has [[expect]], so no reference run
@@ -310,7 +324,8 @@ flux_lm = 100
     EXPECT_EQ(j["effects"]["colour"]["why"], "forced off in [effects]");
     const Result bad = exitance("check " + write("typo.toml", "[effects]\ncolor = \"on\"\n"));
     EXPECT_EQ(bad.code, 2) << bad.output;
-    EXPECT_NE(bad.output.find("colour"), std::string::npos) << "suggests the nearest key: " << bad.output;
+    EXPECT_NE(bad.output.find("colour"), std::string::npos)
+        << "suggests the nearest key: " << bad.output;
 }
 
 TEST_F(Cli, BatchRecordsAFailingCaseCompletesTheRestAndResumesNothingFinished) {
@@ -320,12 +335,14 @@ TEST_F(Cli, BatchRecordsAFailingCaseCompletesTheRestAndResumesNothingFinished) {
     fs::copy_file(validation("v4_hard_shadow.toml"), cases / "sub" / "c_shadow.toml");
     std::ofstream(cases / "b_broken.toml") << "[[material]]\nname = \"m\"\nreflectance = 1.2\n";
     const fs::path out = dir_ / "out";
-    const std::string cmd = "batch " + cases.string() + " --jobs 2 --quality draft --backend cpu --out " + out.string();
+    const std::string cmd =
+        "batch " + cases.string() + " --jobs 2 --quality draft --backend cpu --out " + out.string();
     const Result r = exitance(cmd);
     EXPECT_EQ(r.code, 4) << r.output;
     // One progress line per case, and the broken one named with its file and line.
     EXPECT_NE(r.output.find("batch [3/3]"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("b_broken.toml:3:15: error: reflectance"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("b_broken.toml:3:15: error: reflectance"), std::string::npos)
+        << r.output;
     const std::string csv = read(out / "batch.csv");
     EXPECT_EQ(csv.rfind("case,status,exit_code,time_s,avg_lux,min_lux,u0", 0), 0u) << csv;
     EXPECT_NE(csv.find("v1_point_source,ok,0,"), std::string::npos) << csv;
@@ -351,7 +368,9 @@ TEST_F(Cli, BatchRecordsAFailingCaseCompletesTheRestAndResumesNothingFinished) {
 
     // --shard 1/3 takes the second case in sorted order (b_broken), alone; a shard past the
     // count is refused.
-    const Result shard = exitance("batch " + cases.string() + " --shard 1/3 --quality draft --backend cpu --out " + (dir_ / "s").string());
+    const Result shard =
+        exitance("batch " + cases.string() + " --shard 1/3 --quality draft --backend cpu --out " +
+                 (dir_ / "s").string());
     EXPECT_EQ(shard.code, 4) << shard.output;
     EXPECT_NE(shard.output.find("batch: 1 case,"), std::string::npos) << shard.output;
     EXPECT_EQ(exitance("batch " + cases.string() + " --shard 3/3").code, 2);
@@ -366,8 +385,8 @@ TEST_F(Cli, EveryFileOfTheBadInputCorpusExitsTwoWithFileAndLine) {
         if (entry.path().extension() != ".toml") continue;
         ++cases;
         const fs::path out = dir_ / entry.path().stem();
-        const Result r = exitance("solve " + entry.path().string() + " --backend cpu --quiet --out " +
-                                  out.string());
+        const Result r = exitance("solve " + entry.path().string() +
+                                  " --backend cpu --quiet --out " + out.string());
         const std::string name = entry.path().filename().string();
         EXPECT_EQ(r.code, 2) << name << ": " << r.output;
         EXPECT_FALSE(fs::exists(out)) << name << ": something was written";
@@ -378,7 +397,8 @@ TEST_F(Cli, EveryFileOfTheBadInputCorpusExitsTwoWithFileAndLine) {
         const std::string where = first.substr(0, at);
         const auto colon = where.find(':');
         ASSERT_NE(colon, std::string::npos) << name << ": " << first;
-        EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(where[colon + 1]))) << name << ": " << first;
+        EXPECT_TRUE(std::isdigit(static_cast<unsigned char>(where[colon + 1])))
+            << name << ": " << first;
         // No control characters: a binary file's bytes are not echoed raw.
         const bool clean = std::all_of(r.output.begin(), r.output.end(), [](char ch) {
             const auto u = static_cast<unsigned char>(ch);

@@ -77,10 +77,12 @@ protected:
         o.overrides = {{"solver.backend", "\"cpu\""}};
         const std::string data = std::string(EXITANCE_SOURCE_DIR) + "/tests/data/fit_room/";
         std::ifstream truth_case(data + "truth.toml");
-        const std::string truth_text((std::istreambuf_iterator<char>(truth_case)), std::istreambuf_iterator<char>());
+        const std::string truth_text((std::istreambuf_iterator<char>(truth_case)),
+                                     std::istreambuf_iterator<char>());
         EXPECT_EQ(truth_text, "name = \"fit_room_truth\"\n" +
                                   room(kWall, kFloor, kCeiling, "quality = \"high\""))
-            << "tests/data/fit_room/truth.toml is not the room of this test: rerun scripts/make-fit-readings.sh";
+            << "tests/data/fit_room/truth.toml is not the room of this test: rerun "
+               "scripts/make-fit-readings.sh";
         truth_ = new std::vector<double>(12, -1.0);
         std::ifstream csv(data + "truth_sensors.csv");
         std::string line;
@@ -180,10 +182,11 @@ TEST_F(Fit, RecoversKnownReflectancesFromNoisyReadingsWithinBounds) {
         EXPECT_LT(m.std, 0.05) << m.name;
     }
     EXPECT_LT(r.rms_after, r.rms_before);
-    std::printf("fit, 2 %% noise: wall %.4f floor %.4f ceiling %.4f (std %.4f %.4f %.4f), %d "
-                "iterations, %.2f s on a %.2f s transport\n",
-                fitted(r, "wall"), fitted(r, "floor"), fitted(r, "ceiling"), r.materials[0].std,
-                r.materials[1].std, r.materials[2].std, r.iterations, r.fit_s, r.transport_s);
+    std::printf(
+        "fit, 2 %% noise: wall %.4f floor %.4f ceiling %.4f (std %.4f %.4f %.4f), %d "
+        "iterations, %.2f s on a %.2f s transport\n",
+        fitted(r, "wall"), fitted(r, "floor"), fitted(r, "ceiling"), r.materials[0].std,
+        r.materials[1].std, r.materials[2].std, r.iterations, r.fit_s, r.transport_s);
 
     // Bounds hold: the truth, 0.8, lies beyond an upper bound of 0.7.
     const calibration::FitResult bounded = fit(readings(0.0), "huber", 0.7);
@@ -199,19 +202,19 @@ TEST_F(Fit, HuberResistsABadReadingAndAnUnseenMaterialIsNotFitted) {
     EXPECT_NEAR(fitted(huber, "ceiling"), kCeiling, 0.03);
     const calibration::FitResult squared = fit(readings(0.02, 1.3), "squared");
     double worst_h = 0, worst_s = 0;
-    for (const auto& [name, v] : {std::pair{"wall", kWall}, std::pair{"floor", kFloor},
-                                  std::pair{"ceiling", kCeiling}}) {
+    for (const auto& [name, v] :
+         {std::pair{"wall", kWall}, std::pair{"floor", kFloor}, std::pair{"ceiling", kCeiling}}) {
         worst_h = std::max(worst_h, std::abs(fitted(huber, name) - v));
         worst_s = std::max(worst_s, std::abs(fitted(squared, name) - v));
     }
-    std::printf("fit, one reading +30 %%: worst error huber %.4f, squared %.4f\n", worst_h, worst_s);
+    std::printf("fit, one reading +30 %%: worst error huber %.4f, squared %.4f\n", worst_h,
+                worst_s);
     EXPECT_LE(worst_h, worst_s);
 
     // A 0.1 m tile in a corner that no sensor sees: reported, kept, not fitted.
     scene::Case c = fit_case_->c;
     c.fit->materials.push_back("tile");
-    const calibration::FitResult r =
-        calibration::fit_reflectances(c, readings(0.02), *transport_);
+    const calibration::FitResult r = calibration::fit_reflectances(c, readings(0.02), *transport_);
     ASSERT_EQ(r.materials.size(), 4u);
     EXPECT_FALSE(r.materials[3].fitted);
     EXPECT_EQ(r.materials[3].reflectance, 0.5);
@@ -225,7 +228,8 @@ TEST(FitInput, MeasurementsFileErrorsNameTheLine) {
     const testing::TempDir dir;
     const auto bad_header = dir.write("h.csv", "name,x,y,z,lux\nS1,0,0,0,5\n");
     EXPECT_THROW(calibration::read_measurements(bad_header.string()), scene::InputError);
-    const auto bad_row = dir.write("r.csv", "name,x,y,z,nx,ny,nz,lux\nS1,0,0,1,0,0,1,100\nS2,0,0,one,0,0,1,5\n");
+    const auto bad_row =
+        dir.write("r.csv", "name,x,y,z,nx,ny,nz,lux\nS1,0,0,1,0,0,1,100\nS2,0,0,one,0,0,1,5\n");
     try {
         calibration::read_measurements(bad_row.string());
         FAIL();

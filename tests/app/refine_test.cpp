@@ -16,7 +16,6 @@
 namespace exitance {
 namespace {
 
-
 /// A grey room with a desk under a lamp: a hard shadow on the floor, scallops on the walls.
 scene::Case desk_room() {
     scene::Case c = testing::desk_room(0.5);
@@ -100,8 +99,8 @@ TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
 
     std::printf("%s: patches %zu -> %zu in %d rounds, cv p95 %.3f -> %.3f, balance %.1e\n",
                 GetParam().c_str(), start.patches.size(), refined_mesh.patches.size(),
-                refined.refine_rounds, uniform.patch_density_cv_p95,
-                refined.patch_density_cv_p95, refined.energy.balance_error());
+                refined.refine_rounds, uniform.patch_density_cv_p95, refined.patch_density_cv_p95,
+                refined.energy.balance_error());
     EXPECT_GT(refined.refine_rounds, 0);
     EXPECT_EQ(refined.patches_start, start.patches.size());
     EXPECT_LE(refined.patch_density_cv_p95, 0.15);

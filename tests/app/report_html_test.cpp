@@ -73,8 +73,9 @@ class ReportHtml : public ::testing::Test {
 protected:
     void SetUp() override {
         if (!chromium()) GTEST_SKIP() << "no chromium: scripts/setup.sh installs Debian's chromium";
-        dir_ = fs::temp_directory_path() / ("exitance-report-" + std::to_string(::getpid()) + "-" +
-                                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        dir_ = fs::temp_directory_path() /
+               ("exitance-report-" + std::to_string(::getpid()) + "-" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -96,19 +97,25 @@ TEST_F(ReportHtml, TheOfficeReportLoadsInChromiumWithItsImagesAndFigures) {
     const nlohmann::json summary = nlohmann::json::parse(read(out / "summary.json"));
     const std::size_t grids = summary["grids"].size();
     std::size_t views = 0;
-    for (const auto& e : fs::directory_iterator(out / "views")) views += e.path().extension() == ".png" ? 1 : 0;
+    for (const auto& e : fs::directory_iterator(out / "views"))
+        views += e.path().extension() == ".png" ? 1 : 0;
     ASSERT_GT(grids, 0u);
     ASSERT_EQ(views, 2u);  // cases/office has two [[view]]s
-    EXPECT_NE(page.dom.find(fmt::format("data-probe=\"images={} broken=0\"", grids + views)), std::string::npos)
+    EXPECT_NE(page.dom.find(fmt::format("data-probe=\"images={} broken=0\"", grids + views)),
+              std::string::npos)
         << page.dom.substr(0, 400);
-    for (const char* id : {"summary", "effects", "energy", "surfaces", "grids", "views", "sensors"}) {
+    for (const char* id :
+         {"summary", "effects", "energy", "surfaces", "grids", "views", "sensors"}) {
         EXPECT_NE(page.dom.find(fmt::format("id=\"{}\"", id)), std::string::npos) << id;
     }
     // The figures are summary.json's: the workplane's Em and U0, and the balance error.
     const auto& g = summary["grids"]["workplane"];
-    EXPECT_NE(page.dom.find(fmt::format("<td>{:.1f}</td>", g["avg_lux"].get<double>())), std::string::npos);
-    EXPECT_NE(page.dom.find(fmt::format("<td>{:.2f}</td>", g["u0"].get<double>())), std::string::npos);
-    EXPECT_NE(page.dom.find(fmt::format("<td>{:.2g}</td>", summary["energy"]["balance_error"].get<double>())),
+    EXPECT_NE(page.dom.find(fmt::format("<td>{:.1f}</td>", g["avg_lux"].get<double>())),
+              std::string::npos);
+    EXPECT_NE(page.dom.find(fmt::format("<td>{:.2f}</td>", g["u0"].get<double>())),
+              std::string::npos);
+    EXPECT_NE(page.dom.find(
+                  fmt::format("<td>{:.2g}</td>", summary["energy"]["balance_error"].get<double>())),
               std::string::npos);
     // Self-contained: nothing is fetched from anywhere.
     const std::string html = read(out / "report.html");
@@ -129,13 +136,16 @@ TEST_F(ReportHtml, AFitRunAddsItsReflectancesAndResiduals) {
     // One residual row per reading of fit.json, with its fitted value from the final solve.
     const nlohmann::json fit = nlohmann::json::parse(read(out / "fit.json"));
     for (const auto& s : fit["sensors"]) {
-        const double after = s["fitted_lux"].get<double>(), measured = s["measured_lux"].get<double>();
-        EXPECT_NE(page.dom.find(fmt::format("<td>{:.1f}</td><td>{:.1f}</td></tr>", after, after - measured)),
+        const double after = s["fitted_lux"].get<double>(),
+                     measured = s["measured_lux"].get<double>();
+        EXPECT_NE(page.dom.find(
+                      fmt::format("<td>{:.1f}</td><td>{:.1f}</td></tr>", after, after - measured)),
                   std::string::npos)
             << s.dump();
     }
     for (const auto& [name, m] : fit["materials"].items()) {
-        EXPECT_NE(page.dom.find(fmt::format("<td class=\"l\">{}</td>", name)), std::string::npos) << name;
+        EXPECT_NE(page.dom.find(fmt::format("<td class=\"l\">{}</td>", name)), std::string::npos)
+            << name;
     }
 }
 

@@ -23,8 +23,9 @@ report::SweepRow row(const char* name, double t, double e) {
 }
 
 TEST(Sweep, TheParetoFrontKeepsOnlyRowsNoFasterRowBeats) {
-    std::vector<report::SweepRow> rows = {row("a", 1.0, 1e-2), row("b", 2.0, 3e-2), row("c", 3.0, 1e-3),
-                                          row("d", 0.5, 5e-2), row("e", 9.0, 2e-3), row("f", 8.0, 1e-4)};
+    std::vector<report::SweepRow> rows = {row("a", 1.0, 1e-2), row("b", 2.0, 3e-2),
+                                          row("c", 3.0, 1e-3), row("d", 0.5, 5e-2),
+                                          row("e", 9.0, 2e-3), row("f", 8.0, 1e-4)};
     rows.push_back(row("ref", 100.0, 0.0));
     rows.back().reference = true;
     const std::vector<std::size_t> front = report::pareto_front(rows);
@@ -53,18 +54,19 @@ TEST(Sweep, AgainstExpectTheErrorIsTheCheckedValuesRelativeError) {
     // Each rung's own solve, rerun, gives the error it reports.
     const report::SweepRow& high = sw.rows.back();
     ASSERT_EQ(high.setting, "high");
-    const testing::CaseRun run = testing::solve_case(
-        "validation/v3_area_source.toml", "cpu",
-        {{"solver.texel_size_m", std::to_string(high.texel_size_m)},
-         {"solver.patch_size_m", std::to_string(high.patch_size_m)},
-         {"solver.converge", std::to_string(high.converge)},
-         {"solver.shooter_samples", "16"},
-         {"solver.refine_cv", "0.1"}});
+    const testing::CaseRun run =
+        testing::solve_case("validation/v3_area_source.toml", "cpu",
+                            {{"solver.texel_size_m", std::to_string(high.texel_size_m)},
+                             {"solver.patch_size_m", std::to_string(high.patch_size_m)},
+                             {"solver.converge", std::to_string(high.converge)},
+                             {"solver.shooter_samples", "16"},
+                             {"solver.refine_cv", "0.1"}});
     EXPECT_NEAR(high.max_rel_error, std::abs(run.s.sensor_lux[0] - 138.532) / 138.532, 1e-12);
 }
 
 TEST(Sweep, WithoutExpectEveryRungIsMeasuredAgainstTheReferenceRun) {
-    const auto dir = std::filesystem::temp_directory_path() / ("exitance-sweep-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("exitance-sweep-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const std::string path = (dir / "room.toml").string();
     std::ofstream(path) << R"(name = "room"
@@ -86,8 +88,10 @@ spacing_m = 0.5
 height_m = 0.0
 )";
     RunOptions o;
-    o.overrides = {{"solver.backend", "\"cpu\""}, {"solver.texel_size_m", "0.5"},
-                   {"solver.patch_size_m", "1.5"}, {"solver.converge", "1e-2"}};
+    o.overrides = {{"solver.backend", "\"cpu\""},
+                   {"solver.texel_size_m", "0.5"},
+                   {"solver.patch_size_m", "1.5"},
+                   {"solver.converge", "1e-2"}};
     const Sweep sw = run_sweep(path, o);
     std::filesystem::remove_all(dir);
     ASSERT_EQ(sw.rows.size(), sweep_ladder(true).size());
@@ -119,7 +123,8 @@ TEST(Sweep, TheFilesCarryTheSpecColumnsAndOnePointPerSetting) {
     EXPECT_NE(csv.find("\n\"a, b\","), std::string::npos) << "a name with a comma is quoted";
     const std::string svg = report::sweep_svg(rows, "t", "x");
     std::size_t circles = 0;
-    for (std::size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) {
+    for (std::size_t at = svg.find("<circle"); at != std::string::npos;
+         at = svg.find("<circle", at + 1)) {
         ++circles;
     }
     EXPECT_EQ(circles, 3u);

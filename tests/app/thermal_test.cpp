@@ -54,7 +54,9 @@ const solver::ThermalSurface& surface(const CaseRun& r, const std::string& name)
     throw std::runtime_error("no thermal surface " + name);
 }
 
-double emissive(double T) { return kSigma * T * T * T * T; }
+double emissive(double T) {
+    return kSigma * T * T * T * T;
+}
 
 TEST(ThermalClosedForms, ViewFactorFormulasMatchTheirClosedForms) {
     EXPECT_NEAR(parallel_rectangles(1, 1, 1), 0.199825, 1e-6);
@@ -93,7 +95,8 @@ TEST_P(Thermal, H2BlackPerpendicularSquaresWithTheEnvironmentAtTheColdTemperatur
     const auto& cp = r.s.thermal;
     double h = 0, a = 0;
     for (std::size_t p = 0; p < r.p.mesh.patches.size(); ++p) {
-        if (r.p.mesh.regions[static_cast<std::size_t>(r.p.mesh.patches[p].region)].name != "cold") continue;
+        if (r.p.mesh.regions[static_cast<std::size_t>(r.p.mesh.patches[p].region)].name != "cold")
+            continue;
         h += cp.patches[p].irradiance_W_m2 * r.p.mesh.patches[p].area_m2;
         a += r.p.mesh.patches[p].area_m2;
     }
@@ -192,7 +195,8 @@ TEST_P(Thermal, H6IsothermalEnclosureAtLowEmissivity) {
 }
 
 /// Solves the case file `text`, written into `dir`.
-CaseRun solve_text(const testing::TempDir& dir, const std::string& backend, const std::string& text) {
+CaseRun solve_text(const testing::TempDir& dir, const std::string& backend,
+                   const std::string& text) {
     const std::string path = dir.write("case.toml", text).string();
     RunOptions o;
     o.overrides.push_back({"solver.backend", "\"" + backend + "\""});
@@ -276,7 +280,8 @@ ViewFactorRun view_factors(const std::string& name, const std::string& backend,
 class ViewFactorExport : public testing::PerBackend {};
 
 TEST_P(ViewFactorExport, CubeFacesMatchTheirClosedFormsAtNormalAndHigh) {
-    const double adjacent = perpendicular_rectangles(1, 1, 1), opposite = parallel_rectangles(1, 1, 1);
+    const double adjacent = perpendicular_rectangles(1, 1, 1),
+                 opposite = parallel_rectangles(1, 1, 1);
     for (const auto& [quality, tol] : {std::pair{"normal", 1e-3}, std::pair{"high", 1e-4}}) {
         const ViewFactorRun r = view_factors("thermal/viewfactors_cube.toml", GetParam(), quality);
         ASSERT_EQ(r.vf.surfaces.size(), 6u);
@@ -329,7 +334,8 @@ name = "plate"
 rectangle = { origin = [0.25, 0.25, 0.5], u = [0.5, 0, 0], v = [0, 0.5, 0] }
 two_sided = true
 material = "m"
-)").string();
+)")
+                                 .string();
     RunOptions o;
     o.overrides = {{"solver.backend", "\"" + GetParam() + "\""}};
     const Prepared p = prepare(path, o);
@@ -373,7 +379,8 @@ name = "plate"
 rectangle = { origin = [0, 0, 0], u = [1, 0, 0], v = [0, 1, 0] }
 material = "m"
 heat_flux_W_m2 = 100.0
-)").string();
+)")
+                                 .string();
     const Prepared p = prepare(path, {});
     EXPECT_TRUE(p.plan.thermal.on);
     EXPECT_FALSE(p.plan.enclosure.closed());
@@ -398,7 +405,8 @@ box = {{ min = [0, 0, 0], max = [1, 1, 1] }}
 material = "foil"
 temperature_K = 400.0
 faces = {{ "x+" = {{ heat_flux_W_m2 = 0.0 }} }}
-)", eps);
+)",
+                       eps);
 }
 
 TEST(ThermalInput, EmissivityNearZeroConvergesToTheIsothermalAnswer) {

@@ -26,8 +26,8 @@ bool under_a_desk(const glm::dvec3& p) {
 
 TEST(TwoLevel, TheOfficeFloorUnderTheDesksHasNoStepsWhereNoDirectLightFalls) {
     // Direct light alone (interreflection off): the texels it does not reach at all.
-    const testing::CaseRun direct = solve_case("office/office.toml", "cpu",
-                                               {{"effects.interreflection", "\"off\""}});
+    const testing::CaseRun direct =
+        solve_case("office/office.toml", "cpu", {{"effects.interreflection", "\"off\""}});
     const testing::CaseRun full = solve_case("office/office.toml", "cpu");
     const mesh::SceneMesh& m = full.p.mesh;
     ASSERT_EQ(m.texels.size(), direct.p.mesh.texels.size());
@@ -62,8 +62,9 @@ TEST(TwoLevel, TheOfficeFloorUnderTheDesksHasNoStepsWhereNoDirectLightFalls) {
             ++pairs;
         }
     }
-    std::printf("office floor under the desks: %d adjacent pairs in direct shadow, largest step %.3g %%\n",
-                pairs, 100.0 * worst);
+    std::printf(
+        "office floor under the desks: %d adjacent pairs in direct shadow, largest step %.3g %%\n",
+        pairs, 100.0 * worst);
     ASSERT_GT(pairs, 100);
     // The bar: no step above 5 % between neighbours where only reflected light falls.
     EXPECT_LE(worst, 0.05);
@@ -74,7 +75,8 @@ TEST(TwoLevel, RefinesOnlyPatchesThatMoveAGridPointOrSensor) {
     // workplane points and sensors all face up at z 0.76-0.8, so no surface wholly below
     // them (the floor, both sides of the desks) can move them, whatever its light's spread:
     // those faces are meshed as they were (a split re-meshes the whole face it lies on).
-    const testing::CaseRun uniform = solve_case("office/office.toml", "cpu", {{"solver.refine_effect", "0"}});
+    const testing::CaseRun uniform =
+        solve_case("office/office.toml", "cpu", {{"solver.refine_effect", "0"}});
     const testing::CaseRun refined = solve_case("office/office.toml", "cpu");
     const auto low_patches = [](const mesh::SceneMesh& m) {
         std::vector<int> low;
@@ -83,7 +85,8 @@ TEST(TwoLevel, RefinesOnlyPatchesThatMoveAGridPointOrSensor) {
         }
         EXPECT_EQ(low.size(), 5u);  // the floor, and the desks' two sides each
         int n = 0;
-        for (const mesh::Patch& p : m.patches) n += std::count(low.begin(), low.end(), p.region) > 0 ? 1 : 0;
+        for (const mesh::Patch& p : m.patches)
+            n += std::count(low.begin(), low.end(), p.region) > 0 ? 1 : 0;
         return n;
     };
     EXPECT_EQ(uniform.p.mesh.patches.size(), refined.s.patches_start);
@@ -103,8 +106,8 @@ TEST(TwoLevel, RefinesOnlyPatchesThatMoveAGridPointOrSensor) {
 }
 
 TEST(TwoLevel, TheLatticeHatsSumToOneAtEveryTexelAndTheirWeightsToTheArea) {
-    const testing::CaseRun r = solve_case("office/office.toml", "cpu",
-                                          {{"solver.quality", "\"draft\""}, {"solver.max_shots", "1"}});
+    const testing::CaseRun r = solve_case(
+        "office/office.toml", "cpu", {{"solver.quality", "\"draft\""}, {"solver.max_shots", "1"}});
     const mesh::SceneMesh& m = r.p.mesh;
     const solver::CoarseLattice L = solver::build_coarse_lattice(m, 5);
     const std::vector<std::uint8_t> blind = solver::blind_texels(m);
@@ -130,7 +133,8 @@ TEST(TwoLevel, TheLatticeHatsSumToOneAtEveryTexelAndTheirWeightsToTheArea) {
     // footprint from the cabinet's own corners, give or take one texel at its edges.
     glm::dvec3 lo(1e30), hi(-1e30);
     for (const int k : mesh::find_regions(m, "cabinet/body")) {
-        for (const glm::dvec3& p : mesh::region_corners(m, k)) lo = glm::min(lo, p), hi = glm::max(hi, p);
+        for (const glm::dvec3& p : mesh::region_corners(m, k))
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
     }
     const double texel = r.p.c.solver.texel_size_m;
     const double footprint = (hi.x - lo.x) * (hi.y - lo.y);

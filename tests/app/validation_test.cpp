@@ -108,8 +108,8 @@ TEST_P(Conformance, V3AreaSourceToAPoint) {
     ASSERT_EQ(r.s.sensor_lux.size(), 1u);
     // E = M F(dA -> A) for a point 1 m below a corner of the 1 x 1 m panel (A = B = 1):
     // F = (1/2pi)[A/sqrt(1+A^2) atan(B/sqrt(1+A^2)) + B/sqrt(1+B^2) atan(A/sqrt(1+B^2))].
-    const double exact = 1000.0 * 2.0 * (1.0 / std::sqrt(2.0)) * std::atan(1.0 / std::sqrt(2.0)) /
-                         (2.0 * kPi);
+    const double exact =
+        1000.0 * 2.0 * (1.0 / std::sqrt(2.0)) * std::atan(1.0 / std::sqrt(2.0)) / (2.0 * kPi);
     EXPECT_NEAR(exact, 138.532, 1e-3);  // docs/validation.md V3's value
     // The panel's patches shoot the flux their texels hold from their own triangles; texel
     // ownership along patch edges shifts it by up to a texel: 0.2 % measured, 1 % the bar.
@@ -146,7 +146,8 @@ TEST_P(Conformance, V4HardShadowUmbraAndLitPoints) {
 
 TEST_P(Conformance, V5LambertianPhotometryBothFormats) {
     std::vector<double> first;
-    for (const char* file : {"validation/v5_lambertian_ies.toml", "validation/v5_lambertian_ldt.toml"}) {
+    for (const char* file :
+         {"validation/v5_lambertian_ies.toml", "validation/v5_lambertian_ldt.toml"}) {
         const CaseRun r = solve_case(file, GetParam());
         const solver::GridResult& g = r.s.grids[0];
         double worst = 0;
@@ -199,9 +200,10 @@ TEST(GlAgainstCpu, OfficeMeansAndGridPointsAgree) {
     for (std::size_t k = 0; k < gc.lux.size(); ++k) {
         worst = std::max(worst, std::abs(gg.lux[k] - gc.lux[k]) / gc.lux[k]);
     }
-    std::printf("office draft: mean illuminance gl/cpu - 1 = %.2e, worst grid point %.2e, "
-                "balance gl %.1e\n",
-                (ha_gl - ha_cpu) / ha_cpu, worst, gl.s.energy.balance_error());
+    std::printf(
+        "office draft: mean illuminance gl/cpu - 1 = %.2e, worst grid point %.2e, "
+        "balance gl %.1e\n",
+        (ha_gl - ha_cpu) / ha_cpu, worst, gl.s.energy.balance_error());
     EXPECT_LT(worst, 0.03);
     EXPECT_LT(gl.s.energy.balance_error(), 1e-4);
 }

@@ -58,7 +58,8 @@ struct Solved {
 };
 
 Solved solve_floor_view() {
-    const fs::path dir = fs::temp_directory_path() / ("exitance-view-" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("exitance-view-" + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::ofstream(dir / "floor_view.toml") << kCase;
     app::RunOptions o;
@@ -86,7 +87,8 @@ std::vector<Expected> floor_pixels(const scene::View& v) {
             const glm::dvec3 p = cam.eye + (-cam.eye.z / d.z) * d;
             if (p.x < 0.1 || p.y < 0.1 || p.x > 3.9 || p.y > 3.9) continue;
             const double r = std::hypot(p.x - 2.0, p.y - 2.0, h);
-            out.push_back({std::size_t(y) * std::size_t(v.width) + std::size_t(x), 0.5 * I * h / (r * r * r) / std::numbers::pi});
+            out.push_back({std::size_t(y) * std::size_t(v.width) + std::size_t(x),
+                           0.5 * I * h / (r * r * r) / std::numbers::pi});
         }
     }
     return out;
@@ -97,7 +99,8 @@ std::vector<Expected> floor_pixels(const scene::View& v) {
 /// below the lamp, less further out.
 double worst_error(const solver::ViewImage& img, const std::vector<Expected>& expected) {
     double worst = 0.0;
-    for (const Expected& e : expected) worst = std::max(worst, std::abs(img.luminance[e.pixel] / e.luminance - 1.0));
+    for (const Expected& e : expected)
+        worst = std::max(worst, std::abs(img.luminance[e.pixel] / e.luminance - 1.0));
     return worst;
 }
 
@@ -129,7 +132,8 @@ TEST(Views, TheGlRendererAgreesWithTheFloorAndWithTheCpu) {
     EXPECT_LT(floor, 1e-3);
     const solver::ViewImage cpu = solver::render_view_cpu(r.p.c.views.front(), r.p.mesh, charts);
     double worst = 0.0;
-    for (const Expected& e : expected) worst = std::max(worst, std::abs(gl[0].luminance[e.pixel] / cpu.luminance[e.pixel] - 1.0));
+    for (const Expected& e : expected)
+        worst = std::max(worst, std::abs(gl[0].luminance[e.pixel] / cpu.luminance[e.pixel] - 1.0));
     std::printf("gl view: worst floor pixel %.2e, worst against cpu %.2e\n", floor, worst);
     // GPUs may filter with 8-bit sub-texel weights: 1/256 of the few-% step between texels
     // (measured on llvmpipe: 5e-7).

@@ -73,9 +73,10 @@ TEST(GlslKernels, MatchTheCppTwinInFloat) {
     }
     EXPECT_GT(nonzero, 1000);
     EXPECT_GT(front, 1000);
-    std::printf("GLSL vs C++ float, worst relative difference: exact %.2e, disc %.2e, rule %.2e, "
-                "solid angle %.2e; unclipped against clipping, %d in front: %.2e\n", worst[0], worst[1], worst[2],
-                worst[3], front, worst_front);
+    std::printf(
+        "GLSL vs C++ float, worst relative difference: exact %.2e, disc %.2e, rule %.2e, "
+        "solid angle %.2e; unclipped against clipping, %d in front: %.2e\n",
+        worst[0], worst[1], worst[2], worst[3], front, worst_front);
 }
 
 }  // namespace

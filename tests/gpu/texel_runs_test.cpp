@@ -52,8 +52,10 @@ TEST(TexelRuns, ManyRunsKeepTheWidestGapsAndCoverEveryReachedTexel) {
         }
         // The 15 gaps left open are 15 of the widest: none closed is wider than one kept.
         std::vector<std::size_t> all, open;
-        for (std::size_t k = 1; k < runs.size(); ++k) all.push_back(runs[k].first - runs[k - 1].end);
-        for (std::size_t k = 1; k < merged.size(); ++k) open.push_back(merged[k].first - merged[k - 1].end);
+        for (std::size_t k = 1; k < runs.size(); ++k)
+            all.push_back(runs[k].first - runs[k - 1].end);
+        for (std::size_t k = 1; k < merged.size(); ++k)
+            open.push_back(merged[k].first - merged[k - 1].end);
         std::sort(all.begin(), all.end(), std::greater<>());
         std::sort(open.begin(), open.end(), std::greater<>());
         EXPECT_EQ(open, std::vector<std::size_t>(all.begin(), all.begin() + 15)) << "seed " << seed;
@@ -63,13 +65,13 @@ TEST(TexelRuns, ManyRunsKeepTheWidestGapsAndCoverEveryReachedTexel) {
 TEST(TexelRuns, AJoinedRunSkipsClippingOnlyWhereAllItHoldsMaySkipIt) {
     // Five runs, four gaps; keeping two runs closes the three narrowest gaps.
     std::vector<TexelRun> runs = {{0, 10, true, false},
-                                  {12, 20, true, false},    // gap 2: nothing to clip in it
-                                  {21, 30, true, true},     // gap 1: something to clip
-                                  {100, 110, true, false},  // gap 70: kept
+                                  {12, 20, true, false},      // gap 2: nothing to clip in it
+                                  {21, 30, true, true},       // gap 1: something to clip
+                                  {100, 110, true, false},    // gap 70: kept
                                   {113, 120, false, false}};  // gap 3
     close_narrowest_gaps(runs, 2);
     ASSERT_EQ(runs.size(), 2u);
-    EXPECT_EQ(runs[0], (TexelRun{0, 30, false, false}));    // the clipped gap made it clip
+    EXPECT_EQ(runs[0], (TexelRun{0, 30, false, false}));     // the clipped gap made it clip
     EXPECT_EQ(runs[1], (TexelRun{100, 120, false, false}));  // so did a clipping neighbour
     std::vector<TexelRun> clean = {{0, 10, true, false}, {12, 20, true, false}};
     close_narrowest_gaps(clean, 1);

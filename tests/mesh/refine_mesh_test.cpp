@@ -144,9 +144,11 @@ TEST(Hazards, ACoplanarSurfaceOnAnotherIsCutOutOfItAndReportedByName) {
     const SceneMesh m = build_scene_mesh(c, settings(0.1, 0.5));
     ASSERT_EQ(m.warnings.size(), 1u);
     EXPECT_NE(m.warnings[0].find("'room/floor' and 'rug'"), std::string::npos) << m.warnings[0];
-    EXPECT_NE(m.warnings[0].find("over 2 m^2: the later, 'rug', covers"), std::string::npos) << m.warnings[0];
+    EXPECT_NE(m.warnings[0].find("over 2 m^2: the later, 'rug', covers"), std::string::npos)
+        << m.warnings[0];
     // The later covers the earlier: the floor loses the rug's 2 m^2, the scene keeps the box's.
-    EXPECT_NEAR(m.regions[static_cast<std::size_t>(find_regions(m, "room/floor").front())].area_m2, 10.0, 1e-9);
+    EXPECT_NEAR(m.regions[static_cast<std::size_t>(find_regions(m, "room/floor").front())].area_m2,
+                10.0, 1e-9);
     EXPECT_NEAR(m.total_area_m2, 2 * 12.0 + 2 * 10.0 + 2 * 7.5, 1e-9);
     EXPECT_EQ(count_t_junctions(m), 0u);
 
@@ -159,10 +161,13 @@ TEST(Hazards, ACoplanarSurfaceOnAnotherIsCutOutOfItAndReportedByName) {
     // On a two-sided floor one side cannot be cut alone: it stays, with the warning.
     scene::Case two = c;
     two.surfaces.back().two_sided = false;
-    two.surfaces.insert(two.surfaces.begin(), testing::rectangle("slab", {0, 0, 0}, {4, 0, 0}, {0, 3, 0}, true));
+    two.surfaces.insert(two.surfaces.begin(),
+                        testing::rectangle("slab", {0, 0, 0}, {4, 0, 0}, {0, 3, 0}, true));
     const SceneMesh mt = build_scene_mesh(two, settings(0.1, 0.5));
     bool arbitrary = false;
-    for (const std::string& w : mt.warnings) arbitrary |= w.find("'slab' and 'rug'") != std::string::npos && w.find("arbitrary; make 'slab' one-sided") != std::string::npos;
+    for (const std::string& w : mt.warnings)
+        arbitrary |= w.find("'slab' and 'rug'") != std::string::npos &&
+                     w.find("arbitrary; make 'slab' one-sided") != std::string::npos;
     EXPECT_TRUE(arbitrary);
 
     // A surface wholly covered cannot be seen at all: refused.

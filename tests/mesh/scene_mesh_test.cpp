@@ -25,7 +25,9 @@ scene::Surface box(const std::string& name, const dvec3& max) {
     return testing::box(name, dvec3(0), max);
 }
 
-scene::Case one_material() { return testing::grey_case(0.5); }
+scene::Case one_material() {
+    return testing::grey_case(0.5);
+}
 
 /// A box room with a grid "wp" 0.8 m over its floor (spacing: the EN 12464-1 rule when
 /// not given).
@@ -72,7 +74,8 @@ TEST(SceneMesh, BoxFacesPointInwardAndTexelAreasSumExactly) {
             EXPECT_LE(glm::length(p.p[(k + 1) % 3] - p.p[k]), 0.5 + 1e-9);
         }
         EXPECT_NEAR(glm::dot(glm::cross(p.p[1] - p.p[0], p.p[2] - p.p[0]), p.normal),
-                    2 * p.shape_area_m2, 1e-12) << "counter-clockwise from the front";
+                    2 * p.shape_area_m2, 1e-12)
+            << "counter-clockwise from the front";
         patch_sum += p.area_m2;
     }
     EXPECT_NEAR(patch_sum, m.total_area_m2, 1e-10);

@@ -55,10 +55,9 @@ TEST(TextureExr, NamesAreTheRegionNamesMadeUniqueAndSafe) {
     }
     EXPECT_EQ(texture_names(m),
               (std::vector<std::string>{"room_floor.exr", "desk.exr", "desk_back.exr",
-                                        "desk_back-2.exr", "cabinet_body.exr",
-                                        "cabinet_body-2.exr", "cabinet_body-3.exr",
-                                        "Cabinet_Body-4.exr", "a_b.exr", "_.hidden.exr",
-                                        "tab_name.exr", "room_x+.exr"}));
+                                        "desk_back-2.exr", "cabinet_body.exr", "cabinet_body-2.exr",
+                                        "cabinet_body-3.exr", "Cabinet_Body-4.exr", "a_b.exr",
+                                        "_.hidden.exr", "tab_name.exr", "room_x+.exr"}));
 }
 
 /// One file read back: its three planes (row-major, nu x nv) and the header frame.
@@ -69,7 +68,9 @@ struct Texture {
     dvec3 origin{0.0}, du{0.0}, dv{0.0}, normal{0.0};
     std::vector<std::string> channels;
     bool all_float = true;
-    [[nodiscard]] std::size_t at(int x, int y) const { return std::size_t(y) * std::size_t(nu) + std::size_t(x); }
+    [[nodiscard]] std::size_t at(int x, int y) const {
+        return std::size_t(y) * std::size_t(nu) + std::size_t(x);
+    }
 };
 
 dvec3 v3(const Imf::Header& h, const char* name) {
@@ -144,8 +145,7 @@ double csv_column_sum(const fs::path& path, const std::string& column) {
     while (std::getline(in, line)) {
         std::stringstream ss(line);
         std::string f;
-        for (std::size_t k = 0; k <= col && std::getline(ss, f, ','); ++k) {
-        }
+        for (std::size_t k = 0; k <= col && std::getline(ss, f, ','); ++k) {}
         sum += std::stod(f);
     }
     return sum;
@@ -164,7 +164,8 @@ scene::Case texture_room(const fs::path& dir) {
     scene::Surface panel = testing::rectangle("panel", {1.5, 1, 2.3}, {0, 1, 0}, {1, 0, 0}, false);
     panel.bc.exitance_lm_m2 = kPanelExitance;
     c.surfaces.push_back(panel);
-    scene::Surface wedge = testing::polygon("wedge", {{0.5, 2.5, 0.3}, {1.5, 2.5, 0.3}, {0.5, 2.5, 1.3}});
+    scene::Surface wedge =
+        testing::polygon("wedge", {{0.5, 2.5, 0.3}, {1.5, 2.5, 0.3}, {0.5, 2.5, 1.3}});
     wedge.two_sided = true;
     c.surfaces.push_back(wedge);
     // A 0.5 m cube on the floor at x 3..3.5, y 2..2.5, outward faces, no bottom.
@@ -214,12 +215,11 @@ TEST(TextureExr, EveryRegionHasOneFileNamedAfterIt) {
         files.insert(e.path().filename().string());
     }
     // Nothing half-written is left: no temporary (".name.tmp-pid") beside the files.
-    EXPECT_EQ(files, (std::set<std::string>{"room_floor.exr", "room_ceiling.exr", "room_x-.exr",
-                                            "room_x+.exr", "room_y-.exr", "room_y+.exr",
-                                            "desk.exr", "desk_back.exr", "panel.exr",
-                                            "wedge.exr", "wedge_back.exr", "cabinet_body.exr",
-                                            "cabinet_body-2.exr", "cabinet_body-3.exr",
-                                            "cabinet_body-4.exr", "cabinet_top.exr"}));
+    EXPECT_EQ(files, (std::set<std::string>{
+                         "room_floor.exr", "room_ceiling.exr", "room_x-.exr", "room_x+.exr",
+                         "room_y-.exr", "room_y+.exr", "desk.exr", "desk_back.exr", "panel.exr",
+                         "wedge.exr", "wedge_back.exr", "cabinet_body.exr", "cabinet_body-2.exr",
+                         "cabinet_body-3.exr", "cabinet_body-4.exr", "cabinet_top.exr"}));
     EXPECT_EQ(files.size(), r.m.regions.size());
 }
 
@@ -289,8 +289,8 @@ TEST(TextureExr, ChannelsAreTheSolvedTexelsInFloat) {
     EXPECT_EQ(dark, 4u) << "the floor under the cabinet: 2 x 2 texels";
     EXPECT_TRUE(std::isfinite(peak_Y));
     EXPECT_GT(peak_Y, 65504.0f) << "the panel's exitance survives (no half floats)";
-    std::cout << "texels " << texels << ", clipped " << clipped << ", dark " << dark
-              << ", peak Y " << peak_Y << "\n";
+    std::cout << "texels " << texels << ", clipped " << clipped << ", dark " << dark << ", peak Y "
+              << peak_Y << "\n";
 }
 
 TEST(TextureExr, FluxFromTheFilesMatchesPatchesCsvAndTheEnergyBalance) {
@@ -312,10 +312,11 @@ TEST(TextureExr, FluxFromTheFilesMatchesPatchesCsvAndTheEnergyBalance) {
     }
     const double csv_incident = csv_column_sum(r.out / "patches.csv", "incident_lm");
     const double csv_absorbed = csv_column_sum(r.out / "patches.csv", "absorbed_lm");
-    std::cout << std::setprecision(10) << "incident: files " << incident << " lm, patches.csv " << csv_incident
-              << "; absorbed: files " << absorbed << " lm, patches.csv " << csv_absorbed
-              << ", summary " << r.s.energy.absorbed_lm << "; emitted: files + lamp "
-              << emitted + 1000.0 << ", summary " << r.s.energy.emitted_lm << "\n";
+    std::cout << std::setprecision(10) << "incident: files " << incident << " lm, patches.csv "
+              << csv_incident << "; absorbed: files " << absorbed << " lm, patches.csv "
+              << csv_absorbed << ", summary " << r.s.energy.absorbed_lm
+              << "; emitted: files + lamp " << emitted + 1000.0 << ", summary "
+              << r.s.energy.emitted_lm << "\n";
     EXPECT_NEAR(area, r.m.total_area_m2, 1e-6 * r.m.total_area_m2);
     EXPECT_NEAR(incident, csv_incident, 1e-6 * csv_incident);
     EXPECT_NEAR(absorbed, csv_absorbed, 1e-6 * csv_absorbed);

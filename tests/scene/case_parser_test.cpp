@@ -584,7 +584,9 @@ struct ErrorCase {
     std::vector<Override> overrides = {};
 };
 
-void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const ErrorCase& c, std::ostream* os) {
+    *os << c.name;
+}
 
 class CaseErrors : public ::testing::TestWithParam<ErrorCase> {};
 
@@ -1051,7 +1053,9 @@ const ErrorCase kOverrides[] = {
      {{"solver.max_shots", "0"}}},
 };
 
-std::string case_name(const ::testing::TestParamInfo<ErrorCase>& info) { return info.param.name; }
+std::string case_name(const ::testing::TestParamInfo<ErrorCase>& info) {
+    return info.param.name;
+}
 
 INSTANTIATE_TEST_SUITE_P(SyntaxAndTypes, CaseErrors, ::testing::ValuesIn(kSyntaxAndTypes),
                          case_name);

@@ -30,7 +30,9 @@ constexpr double kPi = std::numbers::pi;
 
 using exitance::testing::TempDir;
 
-std::string source(const std::string& rel) { return std::string(EXITANCE_SOURCE_DIR) + "/" + rel; }
+std::string source(const std::string& rel) {
+    return std::string(EXITANCE_SOURCE_DIR) + "/" + rel;
+}
 
 using Shape = std::function<double(double c_deg, double g_deg)>;
 

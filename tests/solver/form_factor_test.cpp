@@ -76,7 +76,8 @@ double integrate_graded(F&& f) {
     double sum = 0, hi = 1.0;
     for (int k = 0; k < 60; ++k) {
         const double lo = k == 59 ? 0.0 : hi * 0.6;
-        for (std::size_t i = 0; i < x.size(); ++i) sum += w[i] * (hi - lo) * f(lo + (hi - lo) * x[i]);
+        for (std::size_t i = 0; i < x.size(); ++i)
+            sum += w[i] * (hi - lo) * f(lo + (hi - lo) * x[i]);
         hi = lo;
     }
     return sum;
@@ -222,8 +223,8 @@ TEST(SolidAngle, ClosedBoxSeenFromInsideSumsToFourPi) {
 
 TEST(SolidAngle, CloseSourceStaysBoundedByTwoPi) {
     // A source 1 mm from a 5 cm texel sees it under less than a hemisphere.
-    const double w = solid_angle_parallelogram(dvec3(0.025, 0.025, 0.001), dvec3(0), dvec3(0.05, 0, 0),
-                                               dvec3(0, 0.05, 0));
+    const double w = solid_angle_parallelogram(dvec3(0.025, 0.025, 0.001), dvec3(0),
+                                               dvec3(0.05, 0, 0), dvec3(0, 0.05, 0));
     EXPECT_LT(w, 2 * kPi);
     EXPECT_GT(w, 0.9 * 2 * kPi);
 }

@@ -132,8 +132,9 @@ TEST(Plan, ATemperatureOrAHeatFluxTurnsTheThermalBandOnAndProbesTheEnclosure) {
     EXPECT_EQ(p.thermal.why, "5 surfaces with a temperature, 1 with a heat flux, closed enclosure");
     EXPECT_TRUE(p.enclosure.closed());
     EXPECT_EQ(p.enclosure.escaped, 0);
-    EXPECT_EQ(p.enclosure.rays, 64 * static_cast<long long>(
-                                         mesh::build_scene_mesh(c, settings(0.25, 1.0)).patches.size()));
+    EXPECT_EQ(
+        p.enclosure.rays,
+        64 * static_cast<long long>(mesh::build_scene_mesh(c, settings(0.25, 1.0)).patches.size()));
 }
 
 TEST(Plan, ThermalForcedOnWithNoConditionsRunsWithEverySurfaceReradiating) {
@@ -142,8 +143,9 @@ TEST(Plan, ThermalForcedOnWithNoConditionsRunsWithEverySurfaceReradiating) {
     c.effects.thermal = scene::EffectMode::on;
     const EffectPlan p = plan(c);
     EXPECT_TRUE(p.thermal.on);
-    EXPECT_EQ(p.thermal.why, "forced on in [effects], open to the environment at 0 K (100 % of "
-                             "sample rays leave)");
+    EXPECT_EQ(p.thermal.why,
+              "forced on in [effects], open to the environment at 0 K (100 % of "
+              "sample rays leave)");
 }
 
 TEST(Plan, ThermalForcedOffIgnoresTheConditions) {
@@ -163,7 +165,9 @@ TEST(Plan, AClosedSceneWithOnlyHeatFluxesIsIllPosed) {
         plan(c);
         FAIL() << "expected an InputError";
     } catch (const scene::InputError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("room.toml:7:1: error: the thermal band is ill-posed", 0), 0u)
+        EXPECT_EQ(
+            std::string(e.what()).rfind("room.toml:7:1: error: the thermal band is ill-posed", 0),
+            0u)
             << e.what();
     }
 }
@@ -174,7 +178,8 @@ TEST(Plan, TheBackOfAOneSidedSurfaceInsideAnEnclosureLetsRadiationOut) {
     for (const bool two_sided : {false, true}) {
         scene::Case c = empty_room(0.5);
         c.surfaces[0].bc.temperature_K = 300.0;
-        c.surfaces.push_back(testing::rectangle("plate", {1, 1, 1}, {1, 0, 0}, {0, 1, 0}, two_sided));
+        c.surfaces.push_back(
+            testing::rectangle("plate", {1, 1, 1}, {1, 0, 0}, {0, 1, 0}, two_sided));
         const Enclosure e = plan(c).enclosure;
         EXPECT_EQ(e.closed(), two_sided);
         if (!two_sided) {
@@ -204,7 +209,8 @@ TEST(Plan, SkippingShadowsInAConvexRoomGivesTheSameAnswer) {
     const Solution a = timed(skipped, t_skip), b = timed(forced, t_on);
     std::printf("convex room: shadows skipped %.2f s, forced on %.2f s\n", t_skip, t_on);
     // Nothing occludes, so visibility is 1 for every pair either way: the same answer up to
-    // the rays' own misses at grazing corners (the ray offset of docs/design.md §3.4); 0.5 % is the bar.
+    // the rays' own misses at grazing corners (the ray offset of docs/design.md §3.4); 0.5 % is the
+    // issue's bar.
     for (const char* name : {"room/floor", "room/ceiling", "room/x-", "room/y+"}) {
         const double sa = surface_mean_lux(m, a, name), sb = surface_mean_lux(m, b, name);
         EXPECT_NEAR(sa, sb, 0.005 * sb) << name;

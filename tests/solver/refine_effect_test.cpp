@@ -39,7 +39,8 @@ double uniform_error(const mesh::SceneMesh& m, const std::vector<double>& M, std
         const auto t = static_cast<std::size_t>(pa.first_texel + k);
         const glm::dvec3 d = y - m.texels.position[t];
         const double r = glm::length(d);
-        const double kernel = glm::dot(pa.normal, d) / r * -glm::dot(n, d) / r / (std::numbers::pi * r * r);
+        const double kernel =
+            glm::dot(pa.normal, d) / r * -glm::dot(n, d) / r / (std::numbers::pi * r * r);
         error += (M[t] - mean) * m.texels.area_m2[t] * kernel;
     }
     return error;
@@ -62,7 +63,8 @@ TEST(PatchEffect, BoundsTheErrorOfAUniformPatchAndIsNotLooseByMoreThanThreeTimes
     for (std::size_t t = 0; t < M.size(); ++t) M[t] = 100.0 + 80.0 * m.texels.position[t].x;
     // Receivers beside and above the tile, facing it, at 2-4 tile sizes: where the first-
     // order term dominates (the second-order one falls as (size / distance)^2 against it).
-    for (const glm::dvec3 y : {glm::dvec3{3, 0.5, 1.5}, glm::dvec3{-1.5, 0.2, 2.5}, glm::dvec3{0.5, 3, 2}}) {
+    for (const glm::dvec3 y :
+         {glm::dvec3{3, 0.5, 1.5}, glm::dvec3{-1.5, 0.2, 2.5}, glm::dvec3{0.5, 3, 2}}) {
         const glm::dvec3 n = glm::dvec3{0.5, 0.5, 0} - y;
         const mesh::VirtualReceivers r = one_receiver(y, n);
         for (std::size_t p = 0; p < m.patches.size(); ++p) {

@@ -43,15 +43,13 @@ scene::Case l_room(double rho) {
     return c;
 }
 
-solver::Solution run(const scene::Case& c, mesh::SceneMesh& m, double converge,
-                     int samples = 1) {
+solver::Solution run(const scene::Case& c, mesh::SceneMesh& m, double converge, int samples = 1) {
     auto backend = solver::make_cpu_backend();
     solver::SolveOptions o;
     o.converge = converge;
     o.backend.shooter_samples = samples;
     return solver::solve(c, m, {}, solver::plan_effects(c, m), *backend, o);
 }
-
 
 TEST(Closure, FormFactorsFromAnyPointInAClosedCubeSumToOne) {
     scene::Case c = testing::grey_case(0.5);
@@ -84,7 +82,8 @@ TEST(Reciprocity, FaceToFaceFormFactorsAgreeBothWays) {
             if (m.texels.region[t] != from) continue;
             for (const mesh::Patch& p : m.patches) {
                 if (p.region != to) continue;
-                s += m.texels.area_m2[t] * solver::form_factor_exact(m.texels.position[t], n, p.p, 3);
+                s += m.texels.area_m2[t] *
+                     solver::form_factor_exact(m.texels.position[t], n, p.p, 3);
             }
         }
         return s;

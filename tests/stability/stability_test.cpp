@@ -26,13 +26,17 @@ protected:
     CaseRun run(const std::string& name, bool must_converge = true) {
         const auto t0 = std::chrono::steady_clock::now();
         CaseRun r = testing::solve_case("stability/" + name + ".toml", GetParam());
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const solver::Solution& s = r.s;
         EXPECT_EQ(s.converged, must_converge) << name;
         std::size_t bad = 0;
         for (double h : s.texel_H) bad += std::isfinite(h) && h >= 0.0 ? 0 : 1;
         for (const solver::ThermalPatch& p : s.thermal.patches) {
-            bad += std::isfinite(p.net_heat_W) && std::isfinite(p.temperature_K) && p.temperature_K >= 0.0 ? 0 : 1;
+            bad += std::isfinite(p.net_heat_W) && std::isfinite(p.temperature_K) &&
+                           p.temperature_K >= 0.0
+                       ? 0
+                       : 1;
         }
         EXPECT_EQ(bad, 0u) << name << ": elements not finite or negative";
         // The band that ran: its accounting, |emitted - absorbed - escaped - unshot|, over the
@@ -44,8 +48,10 @@ protected:
         if (heat) {
             const solver::Energy& en = s.thermal.energy;
             double largest = 0.0;
-            for (const solver::ThermalSurface& ts : s.thermal.surfaces) largest = std::max(largest, std::abs(ts.net_heat_W));
-            balance = std::abs(en.emitted_lm - en.absorbed_lm - en.escaped_lm - en.unshot_lm) / largest;
+            for (const solver::ThermalSurface& ts : s.thermal.surfaces)
+                largest = std::max(largest, std::abs(ts.net_heat_W));
+            balance =
+                std::abs(en.emitted_lm - en.absorbed_lm - en.escaped_lm - en.unshot_lm) / largest;
             // And what discretisation lets slip out of a closed enclosure, amplified by 1 / eps.
             EXPECT_LE(s.thermal.balance_error, 1e-3) << name;
         }
@@ -85,14 +91,17 @@ TEST_P(Stability, ALampOneMillimetreFromAWallSendsExactlyItsFlux) {
     EXPECT_NEAR(r.s.energy.absorbed_lm, 1000.0, (gl() ? 1e-4 : 1e-9) * 1000.0);
 }
 
-TEST_P(Stability, ASliverStripLightsTheRoomAndConservesEnergy) { run("sliver_strip"); }
+TEST_P(Stability, ASliverStripLightsTheRoomAndConservesEnergy) {
+    run("sliver_strip");
+}
 
 TEST_P(Stability, ATwoCentimetreCubeInAFortyMetreHallGetsAtLeastItsDirectLight) {
     const CaseRun r = run("small_object_in_hall");
     // An isotropic lamp straight above the top's centre: I / d^2.
     const scene::LuminaireInstance lamp = r.p.c.luminaire_instances().front();
     const int top_region = mesh::find_regions(r.p.mesh, "cube/top").front();
-    const double d = lamp.position.z - r.p.mesh.regions[static_cast<std::size_t>(top_region)].origin.z;
+    const double d =
+        lamp.position.z - r.p.mesh.regions[static_cast<std::size_t>(top_region)].origin.z;
     const double direct = lamp.flux_lm / (4.0 * std::numbers::pi * d * d);
     const double top = solver::surface_mean_lux(r.p.mesh, r.s, "cube/top");
     EXPECT_GE(top, direct * (1.0 - 1e-3));
@@ -100,7 +109,8 @@ TEST_P(Stability, ATwoCentimetreCubeInAFortyMetreHallGetsAtLeastItsDirectLight) 
     // over the whole hemisphere (the ceiling's peak exitance).
     double ceiling = 0.0;
     for (std::size_t p = 0; p < r.p.mesh.patches.size(); ++p) {
-        if (r.p.mesh.regions[static_cast<std::size_t>(r.p.mesh.patches[p].region)].name == "hall/ceiling") {
+        if (r.p.mesh.regions[static_cast<std::size_t>(r.p.mesh.patches[p].region)].name ==
+            "hall/ceiling") {
             ceiling = std::max(ceiling, r.s.patches[p].exitance_lm_m2);
         }
     }
@@ -119,15 +129,17 @@ TEST_P(Stability, CornersWithOneCentimetreTexelsStayWithinTheTexelOwnershipBound
         r_lo = std::min(r_lo, p.area_m2 / p.shape_area_m2);
         r_hi = std::max(r_hi, p.area_m2 / p.shape_area_m2);
     }
-    const double E = r.p.c.surfaces.front().bc.exitance_lm_m2, rho = r.p.c.materials.front().reflectance;
-    const double lo = (1.0 - 1e-3) * E * r_lo / (1.0 - rho * r_lo), hi = E * r_hi / (1.0 - rho * r_hi);
+    const double E = r.p.c.surfaces.front().bc.exitance_lm_m2,
+                 rho = r.p.c.materials.front().reflectance;
+    const double lo = (1.0 - 1e-3) * E * r_lo / (1.0 - rho * r_lo),
+                 hi = E * r_hi / (1.0 - rho * r_hi);
     double worst_lo = 1e300, worst_hi = 0.0;
     for (const solver::PatchResult& p : r.s.patches) {
         worst_lo = std::min(worst_lo, p.illuminance_lux);
         worst_hi = std::max(worst_hi, p.illuminance_lux);
     }
-    std::printf("corners: r %.3f..%.3f, patch means %.2f..%.2f lx within %.2f..%.2f\n", r_lo,
-                r_hi, worst_lo, worst_hi, lo, hi);
+    std::printf("corners: r %.3f..%.3f, patch means %.2f..%.2f lx within %.2f..%.2f\n", r_lo, r_hi,
+                worst_lo, worst_hi, lo, hi);
     EXPECT_GE(worst_lo, lo);
     EXPECT_LE(worst_hi, hi);
 }
@@ -140,10 +152,12 @@ TEST_P(Stability, ACoveringSurfaceIsCutOutOfTheOneBelowItAndLightIsAbsorbedOnce)
     const double whole = (room.box_max.x - room.box_min.x) * (room.box_max.y - room.box_min.y);
     const auto area = [&](const std::string& name) {
         double a = 0.0;
-        for (int k : mesh::find_regions(r.p.mesh, name)) a += r.p.mesh.regions[static_cast<std::size_t>(k)].area_m2;
+        for (int k : mesh::find_regions(r.p.mesh, name))
+            a += r.p.mesh.regions[static_cast<std::size_t>(k)].area_m2;
         return a;
     };
-    EXPECT_NEAR(area("rug"), glm::length(r.p.c.surfaces[1].u) * glm::length(r.p.c.surfaces[1].v), 1e-12);
+    EXPECT_NEAR(area("rug"), glm::length(r.p.c.surfaces[1].u) * glm::length(r.p.c.surfaces[1].v),
+                1e-12);
     EXPECT_NEAR(area("room/floor"), whole - area("rug"), 1e-9);
     const double flux = r.p.c.luminaire_instances().front().flux_lm;
     EXPECT_NEAR(r.s.energy.absorbed_lm + r.s.energy.unshot_lm, flux, (gl() ? 1e-4 : 1e-9) * flux);
@@ -152,10 +166,12 @@ TEST_P(Stability, ACoveringSurfaceIsCutOutOfTheOneBelowItAndLightIsAbsorbedOnce)
 TEST_P(Stability, DegenerateMeshTrianglesAreDroppedAndTheTopKeepsItsArea) {
     const CaseRun r = run("degenerate_triangles");
     double top = 0.0;
-    for (int k : mesh::find_regions(r.p.mesh, "table")) top += r.p.mesh.regions[static_cast<std::size_t>(k)].area_m2;
+    for (int k : mesh::find_regions(r.p.mesh, "table"))
+        top += r.p.mesh.regions[static_cast<std::size_t>(k)].area_m2;
     EXPECT_NEAR(top, 1.0, 1e-12);
     std::size_t dropped = 0;
-    for (const std::string& w : r.p.mesh.warnings) dropped += w.find("dropped") != std::string::npos ? 1 : 0;
+    for (const std::string& w : r.p.mesh.warnings)
+        dropped += w.find("dropped") != std::string::npos ? 1 : 0;
     EXPECT_EQ(dropped, 3u);  // collinear, repeated vertex, needle
 }
 
@@ -167,11 +183,14 @@ TEST_P(Stability, TenToTheFifthShotsAccumulateWithoutDrift) {
     // 1e5 increments walks by about sqrt(1e5) 2^-24 = 1.9e-5 (measured on gl: 1.4e-6).
     const double rho = r.p.c.materials.front().reflectance;
     double texels = 0.0;
-    for (std::size_t t = 0; t < r.s.texel_H.size(); ++t) texels += (1.0 - rho) * r.s.texel_H[t] * r.p.mesh.texels.area_m2[t];
+    for (std::size_t t = 0; t < r.s.texel_H.size(); ++t)
+        texels += (1.0 - rho) * r.s.texel_H[t] * r.p.mesh.texels.area_m2[t];
     EXPECT_NEAR(texels / r.s.energy.absorbed_lm, 1.0, gl() ? 2e-5 : 1e-12);
 }
 
-TEST_P(Stability, ThreeThousandKelvinBesideThreeHundred) { run("hot_beside_cold"); }
+TEST_P(Stability, ThreeThousandKelvinBesideThreeHundred) {
+    run("hot_beside_cold");
+}
 
 TEST_P(Stability, AnEmissivityTwoPercentEnclosureBalancesItsHeat) {
     const CaseRun r = run("low_emissivity_enclosure");

@@ -9,11 +9,11 @@
 #include "exitance/gpu/gl_backend.h"
 
 /// Skips the current test (returns from the calling function) without a GL context.
-#define EXITANCE_SKIP_WITHOUT_GL()                                              \
-    do {                                                                        \
-        try {                                                                   \
-            ::exitance::gpu::probe_gl();                                        \
-        } catch (const ::exitance::gpu::GlError& e) {                           \
-            GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what();          \
-        }                                                                       \
+#define EXITANCE_SKIP_WITHOUT_GL()                                     \
+    do {                                                               \
+        try {                                                          \
+            ::exitance::gpu::probe_gl();                               \
+        } catch (const ::exitance::gpu::GlError& e) {                  \
+            GTEST_SKIP() << "no EGL/OpenGL 4.5 context: " << e.what(); \
+        }                                                              \
     } while (0)

@@ -18,14 +18,15 @@ public:
 };
 
 [[noreturn]] inline void check_failed(const char* file, int line, const std::string& what) {
-    throw InternalError(std::string("internal error at ") + file + ":" + std::to_string(line) + ": " + what);
+    throw InternalError(std::string("internal error at ") + file + ":" + std::to_string(line) +
+                        ": " + what);
 }
 
 }  // namespace exitance
 
 /// Throws InternalError with `what` (a std::string or string literal) unless `condition` holds.
-#define EXITANCE_CHECK(condition, what)                                     \
-    do {                                                                    \
+#define EXITANCE_CHECK(condition, what)                                       \
+    do {                                                                      \
         if (!(condition)) ::exitance::check_failed(__FILE__, __LINE__, what); \
     } while (0)
 

@@ -50,8 +50,8 @@ struct FitMaterial {
     std::string name;
     int material = -1;
     double initial = 0.0, reflectance = 0.0, std = 0.0;
-    bool fitted = true;       ///< false: no sensor is sensitive to it (kept at its initial value)
-    double sensitivity = 0.0; ///< largest |d sensor / d rho| over the sensors, lux
+    bool fitted = true;        ///< false: no sensor is sensitive to it (kept at its initial value)
+    double sensitivity = 0.0;  ///< largest |d sensor / d rho| over the sensors, lux
 };
 
 struct FitSensor {

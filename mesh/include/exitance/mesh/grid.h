@@ -1,6 +1,6 @@
 #pragma once
-/// Calculation grids (docs/format.md §6; keys in docs/case-file.md) and sensors as virtual receivers: points that receive
-/// light but neither reflect nor occlude.
+/// Calculation grids (docs/format.md §6; keys in docs/case-file.md) and sensors as virtual
+/// receivers: points that receive light but neither reflect nor occlude.
 
 #include <string>
 #include <vector>
@@ -29,9 +29,9 @@ double en12464_spacing(double d_m);
 /// the shorter when the longer is at least twice it; p = en12464_spacing(d); along each side
 /// side / p cells rounded to the nearest whole number (at least 1), points at cell centres.
 struct En12464Grid {
-    double d_m = 0.0;   ///< the size the rule was applied to
-    double p_m = 0.0;   ///< 0.2 * 5^log10(d), at most 10 m
-    int nu = 1, nv = 1; ///< cells (points) along su and sv
+    double d_m = 0.0;    ///< the size the rule was applied to
+    double p_m = 0.0;    ///< 0.2 * 5^log10(d), at most 10 m
+    int nu = 1, nv = 1;  ///< cells (points) along su and sv
 };
 En12464Grid en12464_grid(double su_m, double sv_m);
 

@@ -18,27 +18,27 @@ namespace exitance::mesh {
 /// A planar region: connected coplanar faces of one surface side, in its own plane frame.
 /// A point (s, t) of the frame is origin + s*u + t*v; normal = u x v (unit, the front).
 struct Region {
-    std::string name;          ///< the surface name users see: "desk", "room/floor", "model/top"
-    int surface = -1;          ///< index into Case::surfaces
-    int box_face = -1;         ///< 0..5 (scene::kBoxFaces) for box faces, else -1
-    bool back = false;         ///< the back side of a two_sided surface
-    int material = -1;         ///< index into Case::materials
+    std::string name;   ///< the surface name users see: "desk", "room/floor", "model/top"
+    int surface = -1;   ///< index into Case::surfaces
+    int box_face = -1;  ///< 0..5 (scene::kBoxFaces) for box faces, else -1
+    bool back = false;  ///< the back side of a two_sided surface
+    int material = -1;  ///< index into Case::materials
     scene::BoundaryCondition bc;
     glm::dvec3 origin{0.0}, u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0}, normal{0.0, 0.0, 1.0};
-    double area_m2 = 0.0;      ///< exact polygon area (holes removed)
+    double area_m2 = 0.0;  ///< exact polygon area (holes removed)
     int first_patch = 0, patch_count = 0;
-    int chart = -1;            ///< index into SceneMesh::charts
-    int face = -1;             ///< index into SceneMesh::faces (its triangulation)
+    int chart = -1;  ///< index into SceneMesh::charts
+    int face = -1;   ///< index into SceneMesh::faces (its triangulation)
 };
 
 /// A shooting patch: one triangle of a region's refined triangulation.
 struct Patch {
     int region = -1;
-    glm::dvec3 p[3];           ///< vertices, counter-clockwise seen from the front
+    glm::dvec3 p[3];  ///< vertices, counter-clockwise seen from the front
     glm::dvec3 centroid{0.0};
     glm::dvec3 normal{0.0};
-    double area_m2 = 0.0;      ///< sum of its texels' areas (the triangle's area up to texel
-                               ///< ownership at its edges); region sums are exact
+    double area_m2 = 0.0;        ///< sum of its texels' areas (the triangle's area up to texel
+                                 ///< ownership at its edges); region sums are exact
     double shape_area_m2 = 0.0;  ///< the triangle's own area: what emits when it shoots
     int first_texel = 0, texel_count = 0;
 };
@@ -54,12 +54,12 @@ struct Chart {
 /// Receiving elements, ordered patch by patch (texels of patch p are
 /// [patches[p].first_texel, +texel_count)). Each is one chart cell clipped to its region.
 struct Texels {
-    std::vector<glm::dvec3> position;  ///< centroid of the clipped cell (lies in the region)
-    std::vector<double> area_m2;       ///< clipped area (> 0)
-    std::vector<double> cell_fraction; ///< area_m2 / full cell area, in (0, 1]
+    std::vector<glm::dvec3> position;   ///< centroid of the clipped cell (lies in the region)
+    std::vector<double> area_m2;        ///< clipped area (> 0)
+    std::vector<double> cell_fraction;  ///< area_m2 / full cell area, in (0, 1]
     std::vector<std::int32_t> patch;
     std::vector<std::int32_t> region;
-    std::vector<std::int32_t> i, j;    ///< cell index in its region's chart
+    std::vector<std::int32_t> i, j;  ///< cell index in its region's chart
     [[nodiscard]] std::size_t size() const { return area_m2.size(); }
 };
 
@@ -73,15 +73,15 @@ struct Occluders {
 /// One planar face as it was triangulated: what re-meshing it needs. A two-sided face has
 /// two regions (front, then back) over the same triangles.
 struct Face {
-    int region = -1;                    ///< its front region; the back one is region + 1
+    int region = -1;  ///< its front region; the back one is region + 1
     bool two_sided = false;
     glm::dvec3 origin{0.0}, u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0}, normal{0.0, 0.0, 1.0};
     std::vector<std::array<glm::dvec2, 2>> boundary;  ///< its loops, in (origin, u, v)
-    glm::dvec2 lo{0.0}, cell{0.0};      ///< chart cell (i, j) is lo + [i, i+1] x [j, j+1] * cell
+    glm::dvec2 lo{0.0}, cell{0.0};  ///< chart cell (i, j) is lo + [i, i+1] x [j, j+1] * cell
     int nu = 0, nv = 0;
     std::vector<std::array<glm::dvec2, 3>> triangles;  ///< the patches' triangles, in 2-D
-    std::vector<glm::dvec2> splits;     ///< boundary points a neighbour's vertices forced
-    std::vector<double> size_m;         ///< per cell: the longest patch edge wanted there
+    std::vector<glm::dvec2> splits;  ///< boundary points a neighbour's vertices forced
+    std::vector<double> size_m;      ///< per cell: the longest patch edge wanted there
     [[nodiscard]] glm::dvec3 to3(const glm::dvec2& q) const { return origin + q.x * u + q.y * v; }
     [[nodiscard]] glm::dvec2 to2(const glm::dvec3& p) const {
         return {glm::dot(p - origin, u), glm::dot(p - origin, v)};
@@ -105,7 +105,7 @@ struct SceneMesh {
     std::vector<std::string> surface_names;  ///< distinct region names, first-seen order
     glm::dvec3 bounds_min{0.0}, bounds_max{0.0};
     double total_area_m2 = 0.0;
-    std::vector<std::string> warnings;       ///< e.g. degenerate faces dropped
+    std::vector<std::string> warnings;  ///< e.g. degenerate faces dropped
 };
 
 /// Texel t's chart cell: the parallelogram corner + [0, 1] du + [0, 1] dv.
@@ -116,7 +116,8 @@ struct Cell {
 [[nodiscard]] inline Cell texel_cell(const SceneMesh& m, std::size_t t) {
     const Region& r = m.regions[static_cast<std::size_t>(m.texels.region[t])];
     const Chart& ch = m.charts[static_cast<std::size_t>(r.chart)];
-    return {ch.origin + double(m.texels.i[t]) * ch.du + double(m.texels.j[t]) * ch.dv, ch.du, ch.dv};
+    return {ch.origin + double(m.texels.i[t]) * ch.du + double(m.texels.j[t]) * ch.dv, ch.du,
+            ch.dv};
 }
 
 /// Whether texel t is a whole cell, not one clipped by its region's boundary (only whole cells

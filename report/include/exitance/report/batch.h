@@ -18,16 +18,17 @@ struct BatchRow {
     double time_s = 0.0;
     /// The EN 12464-1 figures of the case's first grid, where it has one.
     std::optional<double> avg_lux, min_lux, u0, max_lux;
-    std::string grid;                    ///< that grid's name
-    long long shots = -1;                ///< -1: unknown
+    std::string grid;      ///< that grid's name
+    long long shots = -1;  ///< -1: unknown
     std::optional<double> balance_error;
     std::string backend;
-    std::string out_dir;                 ///< relative to the batch folder
-    std::string message;                 ///< the first error line, for failed cases
-    std::filesystem::path thumbnail;     ///< a PNG to show (its first view, else its first grid's map)
+    std::string out_dir;              ///< relative to the batch folder
+    std::string message;              ///< the first error line, for failed cases
+    std::filesystem::path thumbnail;  ///< a PNG to show (its first view, else its first grid's map)
 };
 
-/// The batch.csv columns: the core columns of docs/format.md §14, `case,status,exit_code,time_s,avg_lux,min_lux,u0`, then
+/// The batch.csv columns: the core columns of docs/format.md §14,
+/// `case,status,exit_code,time_s,avg_lux,min_lux,u0`, then
 /// `max_lux,grid,shots,balance_error,backend,out,file,message`.
 std::string batch_csv(const std::vector<BatchRow>& rows);
 

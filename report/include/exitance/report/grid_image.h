@@ -1,6 +1,6 @@
 #pragma once
-/// False-colour illuminance maps of calculation grids (docs/format.md §10, `grid-<name>.png`): the grid's
-/// values interpolated over its plane, a colour scale bar in lux, isolux contours at round
+/// False-colour illuminance maps of calculation grids (docs/format.md §10, `grid-<name>.png`): the
+/// grid's values interpolated over its plane, a colour scale bar in lux, isolux contours at round
 /// values, and the luminaires' positions projected onto the plane.
 
 #include <cstdint>

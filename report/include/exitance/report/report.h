@@ -45,9 +45,8 @@ nlohmann::json summary_json(const scene::Case& c, const mesh::SceneMesh& m,
 /// Writes summary.json, patches.csv, grid-<name>.csv, grid-<name>.png, sensors.csv and
 /// textures/<surface>.exr (texture_exr.h) into `dir` (created if needed).
 /// `info.timing.report` is filled with the time the writing took.
-void write_outputs(const std::filesystem::path& dir, const scene::Case& c,
-                   const mesh::SceneMesh& m, const solver::EffectPlan& plan,
-                   const solver::Solution& s, RunInfo& info,
+void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
+                   const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
                    const std::vector<solver::ViewImage>& views = {});
 
 /// The human summary printed on stdout after a solve.

@@ -17,7 +17,8 @@ struct SweepRow {
     long long shots = 0;
     double max_rel_error = 0.0, mean_rel_error = 0.0;
     bool converged = true;
-    bool reference = false;  ///< the yardstick the others are measured against (error 0 by definition)
+    bool reference =
+        false;  ///< the yardstick the others are measured against (error 0 by definition)
     std::string backend;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
-/// The case file (docs/format.md §6; keys in docs/case-file.md) as plain structs. Every entity keeps the SourceLoc of the
-/// TOML table or key it came from so later checks (meshing, solving) can point at the line.
+/// The case file (docs/format.md §6; keys in docs/case-file.md) as plain structs. Every entity
+/// keeps the SourceLoc of the TOML table or key it came from so later checks (meshing, solving) can
+/// point at the line.
 
 #include <cstdint>
 #include <filesystem>
@@ -37,16 +38,16 @@ const char* to_string(Transport t);
 struct SolverSettings {
     std::string backend = "auto";  ///< auto | gl | cpu
     Quality quality = Quality::normal;
-    double texel_size_m = 0.05;     ///< receiving element size
-    double patch_size_m = 0.5;      ///< longest shooting patch edge
-    bool adaptive = true;           ///< refine patches toward constant energy density
-    double refine_cv = 0.15;        ///< split patches whose illuminance CV exceeds this (extension)
+    double texel_size_m = 0.05;  ///< receiving element size
+    double patch_size_m = 0.5;   ///< longest shooting patch edge
+    bool adaptive = true;        ///< refine patches toward constant energy density
+    double refine_cv = 0.15;     ///< split patches whose illuminance CV exceeds this (extension)
     /// Two-level: split, after the direct light, patches whose exitance shot as uniform would
     /// move a grid point or sensor by more than this fraction (extension); 0 does not refine.
     double refine_effect = 1e-3;
-    double converge = 1e-3;         ///< stop when unshot <= converge * emitted
+    double converge = 1e-3;  ///< stop when unshot <= converge * emitted
     std::int64_t max_shots = 200000;
-    int shooter_samples = 4;        ///< visibility rays from a receiver to a shooting patch (extension)
+    int shooter_samples = 4;  ///< visibility rays from a receiver to a shooting patch (extension)
     /// Exact form factor where the receiver is nearer the patch than near_factor * sqrt(A),
     /// the disc approximation beyond (extension). The disc term's worst error is about
     /// 0.48 / near_factor^2 (tests/solver/form_factor_test.cpp): 100 keeps it at 5e-5, under
@@ -66,7 +67,7 @@ struct SolverSettings {
     /// Two-level: a patch shoots onto the texels while it holds at least this share of the
     /// band's emitted flux (extension); 0 shoots every patch onto the texels.
     double fine_share = 0.01;
-    SourceLoc loc;                  ///< the [solver] table (or the file when absent)
+    SourceLoc loc;  ///< the [solver] table (or the file when absent)
 };
 
 /// The knob values of a quality preset (what `check` prints).
@@ -88,7 +89,8 @@ struct Environment {
     SourceLoc loc;
 };
 
-/// Luminous weights of the R, G, B channels (docs/format.md §1: Y = 0.2126 R + 0.7152 G + 0.0722 B).
+/// Luminous weights of the R, G, B channels (docs/format.md §1: Y = 0.2126 R + 0.7152 G + 0.0722
+/// B).
 inline constexpr double kLuminousWeights[3] = {0.2126, 0.7152, 0.0722};
 
 /// Luminous Y of an [r, g, b] triple.
@@ -103,7 +105,7 @@ struct Material {
     bool coloured = false;            ///< given as [r, g, b] with unequal channels
     double emissivity = 0.9;          ///< thermal band, (0, 1]
     SourceLoc loc;
-    SourceLoc emissivity_loc;         ///< the emissivity key, where given
+    SourceLoc emissivity_loc;  ///< the emissivity key, where given
 };
 
 /// Boundary conditions of a surface (or one box face). Unset optionals mean "not given".
@@ -112,7 +114,7 @@ struct BoundaryCondition {
     std::optional<double> heat_flux_W_m2;
     double exitance_lm_m2 = 0.0;  ///< self-luminous (visible band), >= 0
     SourceLoc loc;
-    SourceLoc thermal_loc;        ///< the temperature_K or heat_flux_W_m2 key, where given
+    SourceLoc thermal_loc;  ///< the temperature_K or heat_flux_W_m2 key, where given
 };
 
 /// Scale, then rotate about x, y, z (degrees, in that order), then translate.
@@ -151,7 +153,7 @@ struct Surface {
     int face_material[6] = {-1, -1, -1, -1, -1, -1};
     bool two_sided = false;
     Transform transform;
-    BoundaryCondition bc;                           ///< the whole surface
+    BoundaryCondition bc;  ///< the whole surface
     /// box only, kBoxFaces order; overrides bc. When set it is complete for that face: the
     /// surface's conditions with the face's replacing them (a face temperature or flux replaces
     /// both thermal conditions, a face exitance the exitance).
@@ -166,7 +168,7 @@ struct LuminaireArray {
 struct Luminaire {
     std::string name;
     glm::dvec3 position{0.0};
-    double flux_lm = 0.0;            ///< isotropic point source flux (before multiplier/maintenance)
+    double flux_lm = 0.0;  ///< isotropic point source flux (before multiplier/maintenance)
     std::filesystem::path photometry_path;  ///< resolved against the case folder; empty: isotropic
     /// The file's intensity table (null: isotropic flux_lm). Shared by luminaires naming one file.
     std::shared_ptr<const Photometry> photometry;
@@ -180,8 +182,8 @@ struct Luminaire {
 
 /// One placed copy of a luminaire (arrays expanded).
 struct LuminaireInstance {
-    int luminaire = -1;   ///< index into Case::luminaires
-    std::string name;     ///< "name" or "name[i,j]" for array copies
+    int luminaire = -1;  ///< index into Case::luminaires
+    std::string name;    ///< "name" or "name[i,j]" for array copies
     glm::dvec3 position{0.0};
     /// What it emits: flux_lm * multiplier * maintenance_factor, or for a photometry file the
     /// table's integrated flux * intensity_scale.
@@ -195,11 +197,11 @@ struct LuminaireInstance {
 
 struct Grid {
     std::string name;
-    std::string over;   ///< a planar face: "desk", "room/floor", "model/top"
+    std::string over;  ///< a planar face: "desk", "room/floor", "model/top"
     double height_m = 0.0;
     double border_m = 0.0;
-    std::optional<double> spacing_m;  ///< absent: EN 12464-1 p = 0.2 * 5^log10(d)
-    std::optional<glm::dvec3> normal; ///< absent: the face normal; unit (normalised on load)
+    std::optional<double> spacing_m;   ///< absent: EN 12464-1 p = 0.2 * 5^log10(d)
+    std::optional<glm::dvec3> normal;  ///< absent: the face normal; unit (normalised on load)
     SourceLoc loc;
 };
 
@@ -232,10 +234,12 @@ struct Expect {
     enum class Target { sensor, grid, surface, energy_balance };
     Target target = Target::sensor;
     std::string name;      ///< sensor / grid / surface name (empty for energy_balance)
-    std::string quantity;  ///< lux | avg_lux | min_lux | max_lux | u0 | net_heat_W | temperature_K | balance
+    std::string quantity;  ///< lux | avg_lux | min_lux | max_lux | u0 | net_heat_W | temperature_K
+                           ///< | balance
     double value = 0.0;    ///< expected value (0 for energy_balance)
     double rel_tol = 0.01;
-    double abs_tol = 0.0;  ///< extension: passes when |got - value| <= max(abs_tol, rel_tol*|value|)
+    double abs_tol =
+        0.0;  ///< extension: passes when |got - value| <= max(abs_tol, rel_tol*|value|)
     SourceLoc loc;
 };
 

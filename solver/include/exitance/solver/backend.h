@@ -37,7 +37,10 @@ struct PointSource {
     /// Photometric: the table in `f`, every candela value times `scale`; `flux` its emitted flux.
     PointSource(const glm::dvec3& p, double flux, std::shared_ptr<const scene::Photometry> table,
                 const scene::LuminaireFrame& f, double scale)
-        : position(p), flux_lm(flux), photometry(std::move(table)), frame(f),
+        : position(p),
+          flux_lm(flux),
+          photometry(std::move(table)),
+          frame(f),
           intensity_scale(scale) {}
 
     glm::dvec3 position{0.0};

@@ -28,7 +28,8 @@ public:
 
     [[nodiscard]] bool can(int a, int b) const {
         if (bits_.empty()) return true;
-        const std::size_t at = static_cast<std::size_t>(a) * words_ * 32 + static_cast<std::size_t>(b);
+        const std::size_t at =
+            static_cast<std::size_t>(a) * words_ * 32 + static_cast<std::size_t>(b);
         return ((bits_[at >> 5] >> (at & 31u)) & 1u) != 0u;
     }
     /// Row-major bits, row a holds words_per_row() words; empty when not built.

@@ -116,8 +116,7 @@ T form_factor_gauss6(const Vec3T<T>& r, const Vec3T<T>& n, const Vec3T<T>* tri, 
 
 /// Unsigned solid angle (sr) of triangle (a, b, c) seen from o.
 template <class T>
-T solid_angle_triangle(const Vec3T<T>& o, const Vec3T<T>& a, const Vec3T<T>& b,
-                       const Vec3T<T>& c) {
+T solid_angle_triangle(const Vec3T<T>& o, const Vec3T<T>& a, const Vec3T<T>& b, const Vec3T<T>& c) {
     const Vec3T<T> x = a - o, y = b - o, z = c - o;
     const T lx = glm::length(x), ly = glm::length(y), lz = glm::length(z);
     const T num = std::abs(glm::dot(x, glm::cross(y, z)));

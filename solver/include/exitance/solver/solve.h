@@ -49,11 +49,11 @@ enum class ThermalCondition {
 const char* to_string(ThermalCondition c);
 
 struct ThermalPatch {
-    double temperature_K = 0.0;   ///< given, or solved from J - (1 - eps) H = eps sigma T^4
-    double net_heat_W = 0.0;      ///< net radiative power leaving, sum A (J - H)
+    double temperature_K = 0.0;  ///< given, or solved from J - (1 - eps) H = eps sigma T^4
+    double net_heat_W = 0.0;     ///< net radiative power leaving, sum A (J - H)
     double net_heat_W_m2 = 0.0;
-    double irradiance_W_m2 = 0.0; ///< mean H (absolute, environment included)
-    double radiosity_W_m2 = 0.0;  ///< mean J (absolute)
+    double irradiance_W_m2 = 0.0;  ///< mean H (absolute, environment included)
+    double radiosity_W_m2 = 0.0;   ///< mean J (absolute)
 };
 
 /// One named surface (all its regions and sides).
@@ -71,38 +71,38 @@ struct ThermalSurface {
 struct ThermalSolution {
     bool on = false;
     double environment_K = 0.0;
-    double reference_K = 0.0;          ///< what the band was solved relative to (thermal.h)
-    bool closed = false;               ///< no sample ray leaves the scene (solver/enclosure.h)
+    double reference_K = 0.0;  ///< what the band was solved relative to (thermal.h)
+    bool closed = false;       ///< no sample ray leaves the scene (solver/enclosure.h)
     double escape_fraction = 0.0;
-    std::vector<double> texel_H;       ///< irradiance per texel (W/m^2, absolute)
-    std::vector<double> texel_J;       ///< radiosity per texel (W/m^2, absolute)
+    std::vector<double> texel_H;  ///< irradiance per texel (W/m^2, absolute)
+    std::vector<double> texel_J;  ///< radiosity per texel (W/m^2, absolute)
     std::vector<ThermalPatch> patches;
     std::vector<ThermalSurface> surfaces;
     /// Powers in W relative to reference_K (emission eps sigma (T^4 - T_ref^4)); in an open
     /// scene (reference = environment) escaped is the net power sent to the environment.
     Energy energy;
-    double net_heat_W = 0.0;           ///< sum over surfaces
+    double net_heat_W = 0.0;  ///< sum over surfaces
     /// |sum of net heat - net power to the environment| / largest |net heat| of a surface; in a
     /// closed scene what escaped is discretisation error, so there it counts against it.
     double balance_error = 0.0;
     long long shots = 0;
     std::string overshoot;  ///< "on: ..." or "off: ..." with the reason (SolveOptions::overshoot)
     bool converged = true;
-    double unshot_fraction = 0.0;      ///< sum |unshot| / sum |emitted|
+    double unshot_fraction = 0.0;  ///< sum |unshot| / sum |emitted|
     double solve_s = 0.0;
 };
 
 struct Solution {
-    std::vector<double> texel_H;        ///< irradiance per texel (lux)
-    std::vector<double> texel_B;        ///< exitance per texel (lm/m^2)
+    std::vector<double> texel_H;  ///< irradiance per texel (lux)
+    std::vector<double> texel_B;  ///< exitance per texel (lm/m^2)
     std::vector<PatchResult> patches;
     std::vector<GridResult> grids;
-    std::vector<double> sensor_lux;     ///< Case::sensors order
+    std::vector<double> sensor_lux;  ///< Case::sensors order
     Energy energy;
     long long shots = 0;
-    std::string overshoot;              ///< the visible band's, as ThermalSolution::overshoot
+    std::string overshoot;  ///< the visible band's, as ThermalSolution::overshoot
     bool converged = false;
-    double unshot_fraction = 0.0;       ///< unshot / emitted at the end
+    double unshot_fraction = 0.0;  ///< unshot / emitted at the end
     double patch_density_cv_p95 = 0.0;
     std::size_t patches_start = 0;      ///< patch count before refinement
     int refine_rounds = 0;              ///< rounds that changed the mesh
@@ -120,19 +120,19 @@ struct Solution {
     /// Closed scenes: sum over coarse shots of |shot - arrived| before the closure scaling
     /// (lm, every band and channel), TwoLevelOptions / CoarseOptions::closed.
     double closure_lm = 0.0;
-    double gather_s = 0.0;              ///< reading back and reducing the results
-    bool visible_converged = true;      ///< the visible band reached converge
-    ThermalSolution thermal;            ///< thermal.on: the thermal band ran
+    double gather_s = 0.0;          ///< reading back and reducing the results
+    bool visible_converged = true;  ///< the visible band reached converge
+    ThermalSolution thermal;        ///< thermal.on: the thermal band ran
 };
 
 /// Solution-driven patch refinement (docs/design.md §5).
 struct RefineOptions {
     bool enabled = false;
-    double cv = 0.15;          ///< split a patch whose illuminance CV over its texels exceeds this
-    double min_size_m = 0.15;  ///< no patch edge below this (a few texels)
-    double start_size_m = 0.5; ///< the starting patch edge: coarsening starts from here
-    double max_size_m = 1.0;   ///< coarsening stops here
-    int max_rounds = 8;        ///< split rounds per checkpoint
+    double cv = 0.15;           ///< split a patch whose illuminance CV over its texels exceeds this
+    double min_size_m = 0.15;   ///< no patch edge below this (a few texels)
+    double start_size_m = 0.5;  ///< the starting patch edge: coarsening starts from here
+    double max_size_m = 1.0;    ///< coarsening stops here
+    int max_rounds = 8;         ///< split rounds per checkpoint
     /// The two-level transport (> 0): split, once after the direct light, every patch whose
     /// exitance, shot as if uniform, would move some grid point or sensor by more than this
     /// fraction of its irradiance (patch_effect); no coarsening, cv unused.
@@ -152,11 +152,11 @@ struct OvershootOptions {
 
 /// The two-level transport (two_level.h; docs/decisions/0009-two-level-transport.md).
 struct TwoLevelOptions {
-    bool enabled = true;       ///< false: every shot lands on every texel (the texel transport)
+    bool enabled = true;  ///< false: every shot lands on every texel (the texel transport)
     /// A patch shoots onto the texels while its unshot flux is at least this share of what the
     /// band emits; below it, onto the coarse nodes.
     double fine_share = 0.01;
-    int stride = 5;            ///< coarse nodes every this many texels
+    int stride = 5;               ///< coarse nodes every this many texels
     double cluster_size_m = 1.0;  ///< coarse shooters: a region's patches within such squares
 };
 

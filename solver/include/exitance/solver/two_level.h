@@ -29,9 +29,9 @@ struct CoarseLattice {
     int stride = 1;
     std::vector<glm::dvec3> position;  ///< phi-weighted centroid of the node's texels
     std::vector<std::int32_t> region;
-    std::vector<std::int32_t> a, b;    ///< lattice column and row in its region
-    std::vector<double> weight;        ///< w_n = sum_t A_t phi_n(t) (m^2)
-    std::vector<double> radius;        ///< from position to the farthest corner of its texels (m)
+    std::vector<std::int32_t> a, b;  ///< lattice column and row in its region
+    std::vector<double> weight;      ///< w_n = sum_t A_t phi_n(t) (m^2)
+    std::vector<double> radius;      ///< from position to the farthest corner of its texels (m)
     /// All its texels are whole cells and its hat is complete: position is the lattice point
     /// and the hat's quadrature rules follow from the chart (CoarseTransport).
     std::vector<std::uint8_t> whole;

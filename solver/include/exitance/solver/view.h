@@ -1,8 +1,8 @@
 #pragma once
-/// Views of the lit scene, drawn from the radiosity textures themselves (docs/format.md §10, `views/`): the
-/// solution does not depend on where one looks, so a view only looks up each visible point's
-/// exitance B in its region's chart and shows the luminance of a diffuse surface, L = B / pi
-/// (cd/m^2). Here: the camera, the chart images both renderers sample, and the CPU renderer
+/// Views of the lit scene, drawn from the radiosity textures themselves (docs/format.md §10,
+/// `views/`): the solution does not depend on where one looks, so a view only looks up each visible
+/// point's exitance B in its region's chart and shows the luminance of a diffuse surface, L = B /
+/// pi (cd/m^2). Here: the camera, the chart images both renderers sample, and the CPU renderer
 /// (Embree rays, TBB); gpu/ draws the same through OpenGL.
 
 #include <string>
@@ -30,8 +30,8 @@ Camera camera(const scene::View& v);
 /// (outside the region's outline) and the ring take the mean of their neighbours that have
 /// one, so bilinear filtering near an outline never reads darkness that is not there.
 struct ChartImage {
-    int nu = 0, nv = 0;       ///< the chart's cells; the image is (nu + 2) x (nv + 2)
-    std::vector<float> B;     ///< lm/m^2, row-major from cell (-1, -1)
+    int nu = 0, nv = 0;    ///< the chart's cells; the image is (nu + 2) x (nv + 2)
+    std::vector<float> B;  ///< lm/m^2, row-major from cell (-1, -1)
     [[nodiscard]] float at(int i, int j) const {  ///< cell (i, j), -1 <= i <= nu
         return B[std::size_t(j + 1) * std::size_t(nu + 2) + std::size_t(i + 1)];
     }
