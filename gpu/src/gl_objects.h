@@ -90,29 +90,26 @@ inline GlTexture create_texture(GLenum target) {
     return GlTexture(id);
 }
 
+/// One new name from a glCreate* / glGen* function of the (count, names) form.
+template <class Name>
+Name create_one(void (*create)(GLsizei, GLuint*)) {
+    GLuint id = 0;
+    create(1, &id);
+    return Name(id);
+}
+
 inline GlFramebuffer create_framebuffer() {
-    GLuint id = 0;
-    glCreateFramebuffers(1, &id);
-    return GlFramebuffer(id);
+    return create_one<GlFramebuffer>(glCreateFramebuffers);
 }
-
 inline GlRenderbuffer create_renderbuffer() {
-    GLuint id = 0;
-    glCreateRenderbuffers(1, &id);
-    return GlRenderbuffer(id);
+    return create_one<GlRenderbuffer>(glCreateRenderbuffers);
 }
-
 inline GlVertexArray create_vertex_array() {
-    GLuint id = 0;
-    glCreateVertexArrays(1, &id);
-    return GlVertexArray(id);
+    return create_one<GlVertexArray>(glCreateVertexArrays);
 }
-
 /// A new query name (glGenQueries): its first use, such as glQueryCounter, gives it a target.
 inline GlQuery gen_query() {
-    GLuint id = 0;
-    glGenQueries(1, &id);
-    return GlQuery(id);
+    return create_one<GlQuery>(glGenQueries);
 }
 
 }  // namespace exitance::gpu
