@@ -134,6 +134,11 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     }
     solver::Solution s = solver::solve(p.c, p.mesh, p.grids, p.plan, *backend, so, progress);
     bar.reset();
+    // The results are on the refined mesh where refinement changed it: it becomes the case's.
+    if (s.refined_mesh) {
+        p.mesh = std::move(*s.refined_mesh);
+        s.refined_mesh.reset();
+    }
     info.device = backend->device();
     report::Timing& t = info.timing;
     t = p.timing;

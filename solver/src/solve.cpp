@@ -432,11 +432,14 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
 
 }  // namespace
 
-Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
-               const EffectPlan& plan, ShootingBackend& backend, const SolveOptions& options,
-               const Progress& progress) {
+Solution solve(const scene::Case& c, const mesh::SceneMesh& input,
+               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
+               ShootingBackend& backend, const SolveOptions& options, const Progress& progress) {
     Solution s;
-    s.patches_start = m.patches.size();
+    s.patches_start = input.patches.size();
+    // The solve's own mesh: refinement regroups its patches, and it goes back to the caller
+    // in refined_mesh when it did.
+    mesh::SceneMesh m = input;
     const mesh::VirtualReceivers receivers = mesh::virtual_receivers(grids, c.sensors);
     BackendOptions bo = options.backend;
     bo.shadows = plan.shadows.on;
@@ -583,6 +586,7 @@ Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh:
     }
     s.sensor_lux.assign(virtual_H.begin() + receivers.sensor_first, virtual_H.end());
     s.gather_s = seconds_since(t0);
+    if (s.refine_rounds > 0) s.refined_mesh = std::move(m);
     return s;
 }
 

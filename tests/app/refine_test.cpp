@@ -91,11 +91,15 @@ TEST_P(Refinement, MeetsTheDensityCriterionWithTheSameAnswerAndBalance) {
     so.converge = gl() ? 5e-2 : 1e-2;
     so.two_level.enabled = false;  // refinement is the texel transport's (docs/decisions/0009)
 
-    mesh::SceneMesh uniform_mesh = start;
-    const solver::Solution uniform = solver::solve(c, uniform_mesh, grids, plan, *backend(), so);
+    const solver::Solution uniform = solver::solve(c, start, grids, plan, *backend(), so);
+    ASSERT_FALSE(uniform.refined_mesh) << "no refinement asked for, none done";
+    const mesh::SceneMesh& uniform_mesh = start;
     so.refine = refinement(0.15);
-    mesh::SceneMesh refined_mesh = start;
-    const solver::Solution refined = solver::solve(c, refined_mesh, grids, plan, *backend(), so);
+    const solver::Solution refined = solver::solve(c, start, grids, plan, *backend(), so);
+    // The refined mesh comes back with the solution; the one given is left as it was.
+    ASSERT_TRUE(refined.refined_mesh);
+    const mesh::SceneMesh& refined_mesh = *refined.refined_mesh;
+    EXPECT_EQ(refined_mesh.texels.size(), start.texels.size());
 
     std::printf("%s: patches %zu -> %zu in %d rounds, cv p95 %.3f -> %.3f, balance %.1e\n",
                 GetParam().c_str(), start.patches.size(), refined_mesh.patches.size(),

@@ -3,6 +3,7 @@
 /// ShootingBackend, with the energy ledger of docs/design.md §3.5.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,9 @@ struct Solution {
     double gather_s = 0.0;          ///< reading back and reducing the results
     bool visible_converged = true;  ///< the visible band reached converge
     ThermalSolution thermal;        ///< thermal.on: the thermal band ran
+    /// Where refinement regrouped the patches (refine_rounds > 0): the mesh the texel and
+    /// patch results are on. Empty: they are on the mesh solve() was given.
+    std::optional<mesh::SceneMesh> refined_mesh;
 };
 
 /// Solution-driven patch refinement (docs/design.md §5).
@@ -176,11 +180,13 @@ using Progress = std::function<bool(const char* stage, long long shots, double u
 /// Runs every band the plan asks for through one shooting loop: the visible band (luminaires
 /// first, then the patch with the most unshot flux until unshot <= converge * emitted or
 /// max_shots), then the thermal band the same way. With options.refine.enabled the patches
-/// of `m` are refined from the first band's solution (after the direct light, and again once
-/// unshot falls to ten times the target) and `m` holds the refined mesh afterwards.
+/// are refined from the first band's solution (after the direct light, and again once
+/// unshot falls to ten times the target) on the solve's own copy of `m`; where that changed
+/// them, Solution::refined_mesh holds the mesh every per-texel and per-patch result is on.
 /// `converged` is true when every band converged; `shots` counts both.
-Solution solve(const scene::Case& c, mesh::SceneMesh& m, const std::vector<mesh::GridPoints>& grids,
-               const EffectPlan& plan, ShootingBackend& backend, const SolveOptions& options,
+Solution solve(const scene::Case& c, const mesh::SceneMesh& m,
+               const std::vector<mesh::GridPoints>& grids, const EffectPlan& plan,
+               ShootingBackend& backend, const SolveOptions& options,
                const Progress& progress = {});
 
 /// Coefficient of variation (area-weighted) of the irradiance H over patch p's texels.
