@@ -40,48 +40,20 @@ private:
     GLuint id_ = 0;
 };
 
-namespace gl_delete {
-inline void buffer(GLuint id) {
-    glDeleteBuffers(1, &id);
+/// Deletes one name with a glDelete* function of the (count, names) form.
+template <void (*DeleteMany)(GLsizei, const GLuint*)>
+void delete_one(GLuint id) {
+    DeleteMany(1, &id);
 }
-inline void texture(GLuint id) {
-    glDeleteTextures(1, &id);
-}
-inline void framebuffer(GLuint id) {
-    glDeleteFramebuffers(1, &id);
-}
-inline void renderbuffer(GLuint id) {
-    glDeleteRenderbuffers(1, &id);
-}
-inline void vertex_array(GLuint id) {
-    glDeleteVertexArrays(1, &id);
-}
-inline void query(GLuint id) {
-    glDeleteQueries(1, &id);
-}
-inline void shader(GLuint id) {
-    glDeleteShader(id);
-}
-inline void program(GLuint id) {
-    glDeleteProgram(id);
-}
-}  // namespace gl_delete
 
-using GlBuffer = GlObject<gl_delete::buffer>;
-using GlTexture = GlObject<gl_delete::texture>;
-using GlFramebuffer = GlObject<gl_delete::framebuffer>;
-using GlRenderbuffer = GlObject<gl_delete::renderbuffer>;
-using GlVertexArray = GlObject<gl_delete::vertex_array>;
-using GlQuery = GlObject<gl_delete::query>;
-using GlShader = GlObject<gl_delete::shader>;
-using GlProgram = GlObject<gl_delete::program>;
-
-/// A new buffer name with no storage yet (glCreateBuffers).
-inline GlBuffer create_buffer() {
-    GLuint id = 0;
-    glCreateBuffers(1, &id);
-    return GlBuffer(id);
-}
+using GlBuffer = GlObject<delete_one<glDeleteBuffers>>;
+using GlTexture = GlObject<delete_one<glDeleteTextures>>;
+using GlFramebuffer = GlObject<delete_one<glDeleteFramebuffers>>;
+using GlRenderbuffer = GlObject<delete_one<glDeleteRenderbuffers>>;
+using GlVertexArray = GlObject<delete_one<glDeleteVertexArrays>>;
+using GlQuery = GlObject<delete_one<glDeleteQueries>>;
+using GlShader = GlObject<glDeleteShader>;
+using GlProgram = GlObject<glDeleteProgram>;
 
 /// A new texture of `target`, no storage yet (glCreateTextures).
 inline GlTexture create_texture(GLenum target) {
@@ -98,6 +70,10 @@ Name create_one(void (*create)(GLsizei, GLuint*)) {
     return Name(id);
 }
 
+/// A new buffer name with no storage yet (glCreateBuffers).
+inline GlBuffer create_buffer() {
+    return create_one<GlBuffer>(glCreateBuffers);
+}
 inline GlFramebuffer create_framebuffer() {
     return create_one<GlFramebuffer>(glCreateFramebuffers);
 }
