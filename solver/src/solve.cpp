@@ -287,19 +287,16 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         backend.read_irradiance(H, vH);
         std::vector<std::int32_t> old;
         if (two_level.on) {
-            // The answer is what grids and sensors read; with none there is nothing to judge
-            // a split by. A receiver in the dark is weighed against a tenth of the mean.
-            if (!vH.empty()) {
-                std::vector<double> exitance(H.size());
-                for (std::size_t t = 0; t < H.size(); ++t) {
-                    exitance[t] = std::abs(out.band.emission[t] + out.band.rho[t] * H[t]);
-                }
-                CompensatedSum sum;
-                for (double h : vH) sum.add(std::abs(h));
-                const double floor = 0.1 * sum.value() / static_cast<double>(vH.size());
-                for (double& h : vH) h = std::max(std::abs(h), floor);
-                old = refine_by_effect(m, exitance, ro, receivers, vH, s.refine_rounds);
+            // A receiver in the dark is weighed against a tenth of the mean.
+            std::vector<double> exitance(H.size());
+            for (std::size_t t = 0; t < H.size(); ++t) {
+                exitance[t] = std::abs(out.band.emission[t] + out.band.rho[t] * H[t]);
             }
+            CompensatedSum sum;
+            for (double h : vH) sum.add(std::abs(h));
+            const double floor = 0.1 * sum.value() / static_cast<double>(vH.size());
+            for (double& h : vH) h = std::max(std::abs(h), floor);
+            old = refine_by_effect(m, exitance, ro, receivers, vH, s.refine_rounds);
         } else {
             // Where the band emits less than nothing, H is signed: its spread is what matters.
             for (double& h : H) h = std::abs(h);
@@ -447,8 +444,10 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& input,
     if (bo.pair_culling && !bo.exchange) bo.exchange = std::make_shared<const ExchangeTable>(m);
     // The two-level transport refines by effect only (options.refine.effect): its coarse
     // nodes, not the patches, carry the light that does not make detail (docs/decisions/0009).
+    // The effect is on what grids and sensors read; with none there is nothing to judge by.
     LatticeCache two_level{options.two_level.enabled, options.two_level.stride, nullptr};
-    bool refine_left = options.refine.enabled && (!two_level.on || options.refine.effect > 0.0);
+    bool refine_left = options.refine.enabled &&
+                       (!two_level.on || (options.refine.effect > 0.0 && receivers.size() > 0));
 
     // Overshooting needs the fraction of light that escapes: probed once, only when asked.
     std::optional<double> escape;
@@ -529,10 +528,9 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& input,
                    "the visible band's results do not match the mesh and the receivers");
     if constexpr (kExitanceExpensiveChecks) {
         for (const double h : light.H)
-            EXITANCE_EXPENSIVE_CHECK(std::isfinite(h), "a texel's irradiance is not finite");
+            EXITANCE_CHECK(std::isfinite(h), "a texel's irradiance is not finite");
         for (const double h : light.virtual_H) {
-            EXITANCE_EXPENSIVE_CHECK(std::isfinite(h),
-                                     "a grid point's or sensor's irradiance is not finite");
+            EXITANCE_CHECK(std::isfinite(h), "a grid point's or sensor's irradiance is not finite");
         }
     }
     s.texel_H = std::move(light.H);

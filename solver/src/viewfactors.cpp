@@ -87,10 +87,10 @@ ViewFactors view_factors(const mesh::SceneMesh& m, ShootingBackend& backend,
             // Nothing reflects: what arrives is at most what left, up to the discretisation
             // (closed scenes read 1 +- 1e-3) and float rounding on gl.
             for (std::size_t j = 0; j < n; ++j) {
-                EXITANCE_EXPENSIVE_CHECK(std::isfinite(vf.F[i][j]) && vf.F[i][j] >= -1e-6,
-                                         "a view factor is negative or not finite");
+                EXITANCE_CHECK(std::isfinite(vf.F[i][j]) && vf.F[i][j] >= -1e-6,
+                               "a view factor is negative or not finite");
             }
-            EXITANCE_EXPENSIVE_CHECK(vf.row_sum(i) <= 1.01, "a row of view factors sums above 1");
+            EXITANCE_CHECK(vf.row_sum(i) <= 1.01, "a row of view factors sums above 1");
         }
     }
     return vf;
