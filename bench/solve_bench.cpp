@@ -21,6 +21,10 @@
 // BM_Meshing/<level>: a box room around an icosphere of 20 * 4^level triangles (20 k to
 // 1.3 M), load + mesh + plan (issue 22's meshing-time figure).
 //
+// BM_CurvedRoom/<level>: that room solved alone (-1) and around spheres of 5 k, 20 k and 82 k
+// triangles (issue 22's cost figure); run with --benchmark_repetitions=3
+// --benchmark_enable_random_interleaving=true.
+//
 // The scaling table of docs/PERFORMANCE.md is BM_Scaling: the office at 100, 50 and 25 mm
 // texels and the open-plan floor at 50 mm, two-level on cpu, all in one run.
 
@@ -38,6 +42,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../tests/support/icosphere.h"
 #include "pipeline.h"
 
 namespace {
@@ -160,42 +165,14 @@ BENCHMARK(BM_Daylight)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
-/// An icosphere of 20 * 4^level triangles (radius 0.5 m, counter-clockwise seen from outside)
-/// as OBJ text: the finely tessellated object of BM_Meshing.
+/// The icosphere of 20 * 4^level triangles (tests/support/icosphere.h) as OBJ text.
 std::string icosphere_obj(int level) {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    std::vector<std::array<double, 3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                            {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                            {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::array<int, 3>> f = {
-        {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-    const auto unit = [](std::array<double, 3> p) {
-        const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        return std::array<double, 3>{p[0] / n, p[1] / n, p[2] / n};
-    };
-    for (auto& p : v) p = unit(p);
-    for (int l = 0; l < level; ++l) {
-        std::map<std::pair<int, int>, int> mid;
-        const auto middle = [&](int a, int b) {
-            const auto key = std::minmax(a, b);
-            const auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back(
-                unit({(v[a][0] + v[b][0]) / 2, (v[a][1] + v[b][1]) / 2, (v[a][2] + v[b][2]) / 2}));
-            return mid[key] = int(v.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> next;
-        for (const auto& [a, b, c] : f) {
-            const int ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
-            next.insert(next.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
-        }
-        f.swap(next);
-    }
+    const testing::Icosphere sphere = testing::icosphere(level);
     std::string out;
-    for (const auto& p : v) out += fmt::format("v {} {} {}\n", p[0], p[1], p[2]);
-    for (const auto& [a, b, c] : f) out += fmt::format("f {} {} {}\n", a + 1, b + 1, c + 1);
+    for (const auto& p : sphere.vertices) out += fmt::format("v {} {} {}\n", p[0], p[1], p[2]);
+    for (const auto& [a, b, c] : sphere.faces) {
+        out += fmt::format("f {} {} {}\n", a + 1, b + 1, c + 1);
+    }
     return out;
 }
 
@@ -237,6 +214,64 @@ material = "m"
 BENCHMARK(BM_Meshing)
     ->ArgNames({"level"})
     ->DenseRange(5, 8)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+/// Issue 22's cost figure: the 4 x 4 x 3 m room (rho 0.5, one 10 000 lm lamp) alone (level
+/// -1) or around a sphere of 20 * 4^level triangles, whose facets shoot and receive as groups
+/// (docs/decisions/0010-curved-groups.md). Counters: the mesh and solve stages apart.
+void BM_CurvedRoom(benchmark::State& state) {
+    namespace fs = std::filesystem;
+    const int level = int(state.range(0));
+    const fs::path tmp =
+        fs::temp_directory_path() / ("exitance_bench_curved_" + std::to_string(level + 1));
+    fs::create_directories(tmp);
+    std::string text = R"(name = "curved-room"
+[[material]]
+name = "m"
+reflectance = 0.5
+[[surface]]
+name = "room"
+box = { min = [0, 0, 0], max = [4, 4, 3] }
+material = "m"
+[[luminaire]]
+name = "lamp"
+position = [2, 2, 2.8]
+flux_lm = 10000
+)";
+    if (level >= 0) {
+        std::ofstream(tmp / "sphere.obj") << icosphere_obj(level);
+        text += R"([[surface]]
+name = "ball"
+mesh = "sphere.obj"
+transform = { scale = 0.5, translate = [2, 2, 1] }
+material = "m"
+)";
+    }
+    std::ofstream(tmp / "case.toml") << text;
+    double mesh_s = 0, solve_s = 0, shots = 0, shooters = 0;
+    for (auto _ : state) {
+        app::Prepared p = app::prepare(tmp / "case.toml", app::RunOptions{});
+        report::RunInfo info;
+        const solver::Solution s = app::run(p, app::RunOptions{}, info);
+        mesh_s = p.timing.mesh;
+        solve_s = info.timing.solve;
+        shots = double(s.shots);
+        shooters = double(s.coarse_shooters);
+    }
+    state.counters["triangles"] = level >= 0 ? 20.0 * std::pow(4.0, level) : 0.0;
+    state.counters["mesh_s"] = mesh_s;
+    state.counters["solve_s"] = solve_s;
+    state.counters["shots"] = shots;
+    state.counters["shooters"] = shooters;
+    fs::remove_all(tmp);
+}
+BENCHMARK(BM_CurvedRoom)
+    ->ArgNames({"level"})
+    ->Args({-1})
+    ->Args({4})
+    ->Args({5})
+    ->Args({6})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

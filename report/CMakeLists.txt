@@ -5,4 +5,4 @@ add_library(exitance::report ALIAS exitance_report)
 target_include_directories(exitance_report PUBLIC include)
 target_link_libraries(exitance_report
   PUBLIC exitance::solver nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt PNG::PNG OpenEXR::OpenEXR exitance_warnings)
+  PRIVATE fmt::fmt PNG::PNG OpenEXR::OpenEXR TBB::tbb exitance_warnings)

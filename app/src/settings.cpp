@@ -34,6 +34,7 @@ solver::SolveOptions solve_options(const scene::SolverSettings& s, const solver:
     so.two_level.stride =
         std::max(1, static_cast<int>(std::lround(s.coarse_spacing_m / s.texel_size_m)));
     so.two_level.cluster_size_m = 2.0 * s.patch_size_m;
+    so.two_level.group_size_m = s.patch_size_m;
     so.refine.enabled = s.adaptive;
     so.refine.cv = s.refine_cv;
     so.refine.effect = so.two_level.enabled ? s.refine_effect : 0.0;

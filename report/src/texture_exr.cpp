@@ -4,10 +4,13 @@
 
 #include <cstddef>
 #include <exception>
-#include <set>
+#include <unordered_map>
+#include <unordered_set>
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <ImfChannelList.h>
 #include <ImfDoubleAttribute.h>
@@ -92,12 +95,19 @@ void write_region(const std::filesystem::path& path, const scene::Case& c, const
 std::vector<std::string> texture_names(const mesh::SceneMesh& m) {
     std::vector<std::string> names;
     names.reserve(m.regions.size());
-    std::set<std::string> taken;  // lower case
+    std::unordered_set<std::string> taken;  // lower case
+    // Per stem the suffix to try next: names only get taken, so every smaller one still is
+    // (a mesh of 80 000 facets of one name would otherwise try 80 000^2 / 2 names).
+    std::unordered_map<std::string, int> next;
     for (const mesh::Region& r : m.regions) {
         const std::string stem = region_stem(r);
         std::string name = stem;
-        for (int k = 2; !taken.insert(lower(name)).second; ++k)
-            name = fmt::format("{}-{}", stem, k);
+        int& k = next.try_emplace(lower(stem), 2).first->second;
+        if (!taken.insert(lower(name)).second) {
+            do {
+                name = fmt::format("{}-{}", stem, k++);
+            } while (!taken.insert(lower(name)).second);
+        }
         names.push_back(name + ".exr");
     }
     return names;
@@ -114,9 +124,22 @@ std::vector<std::filesystem::path> write_textures(const std::filesystem::path& d
     const std::vector<std::string> names = texture_names(m);
     std::vector<std::filesystem::path> paths;
     paths.reserve(names.size());
-    for (std::size_t r = 0; r < m.regions.size(); ++r) {
-        paths.push_back(folder / names[r]);
-        write_region(paths.back(), c, m, s, r);
+    for (std::size_t r = 0; r < m.regions.size(); ++r) paths.push_back(folder / names[r]);
+    // Files are independent: written in parallel (a model of 80 000 facets has as many), and
+    // the first region's failure, in region order, is what is reported.
+    std::vector<std::exception_ptr> failed(m.regions.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.regions.size(), 16),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                              try {
+                                  write_region(paths[r], c, m, s, r);
+                              } catch (...) {
+                                  failed[r] = std::current_exception();
+                              }
+                          }
+                      });
+    for (const std::exception_ptr& e : failed) {
+        if (e) std::rethrow_exception(e);
     }
     return paths;
 }

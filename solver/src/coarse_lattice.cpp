@@ -33,7 +33,107 @@ double hat_moment_offset(int k) {
     return std::sqrt(m2 / m0);
 }
 
+/// Node n, the one node of a group's part g: weight the part's area, position the texel
+/// nearest its area-weighted centroid (on the surface, where rays may start), its
+/// area-weighted normal, and its four quadrature points the centroids of its quadrants.
+void build_group_node(const mesh::SceneMesh& m, CoarseLattice& L, std::size_t n, std::size_t g) {
+    const auto first = static_cast<std::size_t>(L.support_first[n]);
+    const auto last = static_cast<std::size_t>(L.support_first[n + 1]);
+    L.part_node[g] = static_cast<std::int32_t>(n);
+    L.part[n] = static_cast<std::int32_t>(g);
+    L.region[n] = m.texels.region[static_cast<std::size_t>(L.support_texel[first])];
+    L.a[n] = L.b[n] = 0;
+    L.whole[n] = 0;
+    CompensatedSum w;
+    dvec3 c(0.0), normal(0.0);
+    for (std::size_t e = first; e < last; ++e) {
+        const auto t = static_cast<std::size_t>(L.support_texel[e]);
+        w.add(m.texels.area_m2[t]);
+        c += m.texels.area_m2[t] * m.texels.position[t];
+        normal +=
+            m.texels.area_m2[t] * m.regions[static_cast<std::size_t>(m.texels.region[t])].normal;
+    }
+    L.normal[n] = glm::length(normal) > 0.0 ? glm::normalize(normal)
+                                            : L.group_normal[g / CoarseLattice::kGroupParts];
+    const auto [u, v] = plane_frame(L.normal[n]);
+    L.weight[n] = w.value();
+    c /= w.value();
+    CompensatedSum qw[4];
+    dvec3 qc[4] = {dvec3(0.0), dvec3(0.0), dvec3(0.0), dvec3(0.0)};
+    double nearest = 1e300;
+    for (std::size_t e = first; e < last; ++e) {
+        const auto t = static_cast<std::size_t>(L.support_texel[e]);
+        const dvec3 d = m.texels.position[t] - c;
+        const int q = (glm::dot(d, u) > 0.0 ? 1 : 0) + (glm::dot(d, v) > 0.0 ? 2 : 0);
+        qw[q].add(m.texels.area_m2[t]);
+        qc[q] += m.texels.area_m2[t] * m.texels.position[t];
+        if (glm::dot(d, d) < nearest) {
+            nearest = glm::dot(d, d);
+            L.position[n] = m.texels.position[t];
+        }
+    }
+    for (std::size_t q = 0; q < 4; ++q) {
+        const double wq = qw[q].value();
+        L.quad_point[4 * n + q] = wq > 0.0 ? qc[q] / wq : c;
+        L.quad_weight[4 * n + q] = wq / w.value();
+    }
+    // The 4 x 4 samples over its extent in (u, v).
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (std::size_t e = first; e < last; ++e) {
+        const dvec3 d = m.texels.position[static_cast<std::size_t>(L.support_texel[e])] - c;
+        const double x[2] = {glm::dot(d, u), glm::dot(d, v)};
+        for (int k = 0; k < 2; ++k) {
+            lo[k] = std::min(lo[k], x[k]);
+            hi[k] = std::max(hi[k], x[k]);
+        }
+    }
+    constexpr int kSide = 4;
+    static_assert(kSide * kSide == CoarseLattice::kGroupSamples);
+    CompensatedSum sw[kSide * kSide];
+    std::vector<dvec3> sp(kSide * kSide, dvec3(0.0)), sn(kSide * kSide, dvec3(0.0));
+    for (std::size_t e = first; e < last; ++e) {
+        const auto t = static_cast<std::size_t>(L.support_texel[e]);
+        const dvec3 d = m.texels.position[t] - c;
+        const double x[2] = {glm::dot(d, u), glm::dot(d, v)};
+        int bin[2];
+        for (int k = 0; k < 2; ++k) {
+            const double span = hi[k] - lo[k];
+            bin[k] = span > 0.0
+                         ? std::min(kSide - 1, static_cast<int>(kSide * (x[k] - lo[k]) / span))
+                         : 0;
+        }
+        const auto b = static_cast<std::size_t>(bin[1] * kSide + bin[0]);
+        const double a = m.texels.area_m2[t];
+        sw[b].add(a);
+        sp[b] += a * m.texels.position[t];
+        sn[b] += a * m.regions[static_cast<std::size_t>(m.texels.region[t])].normal;
+    }
+    for (std::size_t b = 0; b < kSide * kSide; ++b) {
+        const double wb = sw[b].value();
+        const double len = glm::length(sn[b]);
+        const std::size_t k = g * kSide * kSide + b;
+        L.sample_point[k] = wb > 0.0 ? sp[b] / wb : c;
+        L.sample_normal[k] = len > 0.0 ? sn[b] / len : L.normal[n];
+        L.sample_weight[k] = wb / w.value();
+    }
+    double radius = 0.0;
+    for (std::size_t e = first; e < last; ++e) {
+        const auto t = static_cast<std::size_t>(L.support_texel[e]);
+        const mesh::Chart& ch = m.charts[static_cast<std::size_t>(
+            m.regions[static_cast<std::size_t>(m.texels.region[t])].chart)];
+        radius = std::max(radius, glm::length(m.texels.position[t] - L.position[n]) +
+                                      0.5 * glm::length(ch.du + ch.dv));
+    }
+    L.radius[n] = radius;
+}
+
 }  // namespace
+
+std::pair<dvec3, dvec3> plane_frame(const dvec3& n) {
+    const dvec3 a = std::abs(n.x) < 0.9 ? dvec3(1.0, 0.0, 0.0) : dvec3(0.0, 1.0, 0.0);
+    const dvec3 u = glm::normalize(glm::cross(a, n));
+    return {u, glm::cross(n, u)};
+}
 
 std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
     std::vector<std::uint8_t> blind(m.texels.size(), 0);
@@ -80,9 +180,18 @@ std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m) {
     return blind;
 }
 
-CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
+CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride, double group_size_m) {
     const std::vector<std::uint8_t> blind = blind_texels(m);
     CoarseLattice L;
+    RegionGroups groups = curved_groups(m, group_size_m);
+    L.region_group = std::move(groups.of_region);
+    L.group_normal = std::move(groups.normal);
+    L.group_centroid = std::move(groups.centroid);
+    const std::size_t parts = L.group_normal.size() * CoarseLattice::kGroupParts;
+    L.part_node.assign(parts, -1);
+    L.sample_point.assign(parts * CoarseLattice::kGroupSamples, dvec3(0.0));
+    L.sample_normal.assign(L.sample_point.size(), dvec3(0.0, 0.0, 1.0));
+    L.sample_weight.assign(L.sample_point.size(), 0.0);
     L.stride = std::max(1, stride);
     const int k = L.stride;
     // Node (a, b) sits on texel (a k, b k) of the chart, and texel (i, j) lies between nodes
@@ -93,7 +202,7 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
     L.slot_base.assign(nr + 1, 0);
     for (std::size_t r = 0; r < nr; ++r) {
         const int c = m.regions[r].chart;
-        if (c >= 0) {
+        if (c >= 0 && L.region_group[r] < 0) {
             const mesh::Chart& ch = m.charts[static_cast<std::size_t>(c)];
             L.columns[r] = (ch.nu - 1 + k - 1) / k + 1;
             L.rows[r] = (ch.nv - 1 + k - 1) / k + 1;
@@ -110,6 +219,16 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
     for (std::size_t t = 0; t < m.texels.size(); ++t) {
         if (blind[t]) continue;
         const auto r = static_cast<std::size_t>(m.texels.region[t]);
+        if (L.region_group[r] >= 0) {
+            // Its group part's node, in a slot after every region's lattice.
+            const auto g = static_cast<std::size_t>(L.region_group[r]);
+            const auto [u, v] = plane_frame(L.group_normal[g]);
+            const dvec3 d = m.texels.position[t] - L.group_centroid[g];
+            const int q = (glm::dot(d, u) > 0.0 ? 1 : 0) + (glm::dot(d, v) > 0.0 ? 2 : 0);
+            entries.push_back({L.slot_base[nr] + std::int64_t(g) * CoarseLattice::kGroupParts + q,
+                               static_cast<std::int32_t>(t), 1.0F});
+            continue;
+        }
         const int i = m.texels.i[t], j = m.texels.j[t];
         const int a = i / k, b = j / k;
         const double fx = double(i - a * k) / k, fy = double(j - b * k) / k;
@@ -124,7 +243,7 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
     // Nodes in slot order (region, then row, then column), each node's texels in texel order.
     std::stable_sort(entries.begin(), entries.end(),
                      [](const Entry& x, const Entry& y) { return x.slot < y.slot; });
-    L.slot_node.assign(static_cast<std::size_t>(L.slot_base[nr]), -1);
+    L.slot_node.assign(static_cast<std::size_t>(L.slot_base[nr]) + parts, -1);
     std::vector<std::int64_t> slot_of;
     for (std::size_t e = 0; e < entries.size(); ++e) {
         if (e == 0 || entries[e].slot != entries[e - 1].slot) {
@@ -145,6 +264,8 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
     L.weight.resize(nodes);
     L.radius.resize(nodes);
     L.whole.resize(nodes);
+    L.normal.resize(nodes);
+    L.part.assign(nodes, -1);
     L.quad_point.resize(4 * nodes);
     L.quad_weight.resize(4 * nodes);
     const double x = hat_moment_offset(k);
@@ -154,6 +275,11 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride) {
         const auto last = static_cast<std::size_t>(L.support_first[n + 1]);
         const int region = m.texels.region[static_cast<std::size_t>(L.support_texel[first])];
         const auto rr = static_cast<std::size_t>(region);
+        if (slot_of[n] >= L.slot_base[nr]) {
+            build_group_node(m, L, n, static_cast<std::size_t>(slot_of[n] - L.slot_base[nr]));
+            continue;
+        }
+        L.normal[n] = m.regions[rr].normal;
         const std::int64_t slot = slot_of[n] - L.slot_base[rr];
         L.region[n] = region;
         L.a[n] = static_cast<std::int32_t>(slot % L.columns[rr]);

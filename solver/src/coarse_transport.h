@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <tuple>
 #include <stdexcept>
 
 #include <embree3/rtcore.h>
@@ -122,7 +123,7 @@ struct CoarseTransport::Impl {
         const dvec3& c = L->position[n];
         if (glm::dot(c - s.centroid, s.normal) <= offset - L->radius[n]) return 0.0;
         const int region = L->region[n];
-        const dvec3& nrm = m.regions[static_cast<std::size_t>(region)].normal;
+        const dvec3& nrm = L->normal[n];
         const double nf = opt.near_factor;
         const auto front = [&](const dvec3& q) {
             return glm::dot(q - s.centroid, s.normal) > offset;
@@ -147,6 +148,19 @@ struct CoarseTransport::Impl {
             }
             return sum;
         }
+        const int group = L->part[n];
+        if (group >= 0 && d2 < kNearReach * kNearReach * size * size) {
+            // A group's node: its samples, each with its own normal (its texels are many
+            // small facets, and one by one would cost texels x patches per shooter).
+            constexpr int ns = CoarseLattice::kGroupSamples;
+            for (std::size_t k = std::size_t(group) * ns; k < std::size_t(group + 1) * ns; ++k) {
+                if (L->sample_weight[k] > 0.0) {
+                    sum += L->sample_weight[k] *
+                           point_form_factor(L->sample_point[k], L->sample_normal[k], s);
+                }
+            }
+            return sum;
+        }
         if (d2 < kNearReach * kNearReach * size * size) {
             // Texel by texel: the cell rule where the texel is within a few cells of the
             // shooter (F steep, log-singular at a shared edge), its centroid beyond.
@@ -157,13 +171,14 @@ struct CoarseTransport::Impl {
                 const dvec3& r = m.texels.position[t];
                 if (!front(r)) continue;
                 const dvec3 rs = r - s.centroid;
+                // Its own region's normal: a group's node spans regions.
+                const dvec3& tn = m.regions[static_cast<std::size_t>(m.texels.region[t])].normal;
                 double f = 0.0;
                 if (mesh::whole_cell(m, t) && glm::dot(rs, rs) < cell_reach * cell_reach) {
                     const mesh::Cell cell = mesh::texel_cell(m, t);
-                    f = cell_form_factor(cell.corner, cell.du, cell.dv, nrm, s, nf,
-                                         kCoarseCellRule);
+                    f = cell_form_factor(cell.corner, cell.du, cell.dv, tn, s, nf, kCoarseCellRule);
                 } else {
-                    f = point(r);
+                    f = point_form_factor(r, tn, s);
                 }
                 sum +=
                     m.texels.area_m2[t] * double(L->support_phi[static_cast<std::size_t>(e)]) * f;
@@ -188,10 +203,13 @@ struct CoarseTransport::Impl {
     }
 
     /// A coarse shooter: the patches of one region whose centroids fall in one square of side
-    /// co.cluster_size_m of its plane, in four groups (the quadrants about their centroid),
+    /// co.cluster_size_m of its plane, or every patch of one group of curved regions
+    /// (CoarseLattice::region_group), in four groups (the quadrants about their centroid),
     /// each with one visibility target.
     struct Cluster {
-        int region = -1;
+        int region = -1;      ///< its region, or its group's first region
+        bool curved = false;  ///< a group of curved regions: no pair culling
+        dvec3 normal{0.0, 0.0, 1.0}, u{1.0, 0.0, 0.0}, v{0.0, 1.0, 0.0};  ///< its plane frame
         int first = 0, count = 0;  ///< its patches: members[first .. first + count)
         int group_first[5] = {
             0, 0, 0, 0, 0};  ///< group g: members first + [group_first[g], group_first[g + 1])
@@ -206,6 +224,7 @@ struct CoarseTransport::Impl {
         const double size = co.cluster_size_m > 0.0 ? co.cluster_size_m : 1e300;
         for (std::size_t r = 0; r < m.regions.size(); ++r) {
             const mesh::Region& reg = m.regions[r];
+            if (L->region_group[r] >= 0) continue;
             std::vector<std::pair<std::pair<long long, long long>, int>> keyed;
             for (int k = 0; k < reg.patch_count; ++k) {
                 const int p = reg.first_patch + k;
@@ -221,50 +240,96 @@ struct CoarseTransport::Impl {
                 while (b < keyed.size() && keyed[b].first == keyed[a].first) ++b;
                 Cluster c;
                 c.region = static_cast<int>(r);
-                c.first = static_cast<int>(members.size());
-                c.count = static_cast<int>(b - a);
-                double area = 0.0;
-                for (std::size_t k = a; k < b; ++k) {
-                    const mesh::Patch& p = m.patches[static_cast<std::size_t>(keyed[k].second)];
-                    c.centroid += p.shape_area_m2 * p.centroid;
-                    area += p.shape_area_m2;
-                }
-                c.centroid /= area;
-                std::vector<int> group[4];
-                for (std::size_t k = a; k < b; ++k) {
-                    const mesh::Patch& p = m.patches[static_cast<std::size_t>(keyed[k].second)];
-                    const dvec3 d = p.centroid - c.centroid;
-                    group[(glm::dot(d, reg.u) > 0.0 ? 1 : 0) + (glm::dot(d, reg.v) > 0.0 ? 2 : 0)]
-                        .push_back(keyed[k].second);
-                    for (const dvec3& v : p.p)
-                        c.radius = std::max(c.radius, glm::length(v - c.centroid));
-                }
-                for (int g = 0; g < 4; ++g) {
-                    c.group_first[g] = static_cast<int>(members.size()) - c.first;
-                    dvec3 t(0.0);
-                    double ga = 0.0;
-                    for (int p : group[g]) {
-                        members.push_back(p);
-                        t += m.patches[static_cast<std::size_t>(p)].shape_area_m2 *
-                             m.patches[static_cast<std::size_t>(p)].centroid;
-                        ga += m.patches[static_cast<std::size_t>(p)].shape_area_m2;
-                    }
-                    c.target[g] = ga > 0.0 ? t / ga : c.centroid;
-                    for (int p : group[g]) {
-                        for (const dvec3& v : m.patches[static_cast<std::size_t>(p)].p) {
-                            c.group_radius[g] =
-                                std::max(c.group_radius[g], glm::length(v - c.target[g]));
-                        }
-                    }
-                }
-                c.group_first[4] = c.count;
-                clusters.push_back(c);
+                c.normal = reg.normal;
+                c.u = reg.u;
+                c.v = reg.v;
+                std::vector<int> patches;
+                for (std::size_t k = a; k < b; ++k) patches.push_back(keyed[k].second);
+                add_cluster(c, patches);
                 a = b;
             }
+        }
+        // One shooter per group of curved regions, over all its regions' patches.
+        std::vector<std::vector<int>> grouped(L->group_normal.size());
+        std::vector<int> first_region(L->group_normal.size(), -1);
+        for (std::size_t r = 0; r < m.regions.size(); ++r) {
+            const int g = L->region_group[r];
+            if (g < 0) continue;
+            if (first_region[static_cast<std::size_t>(g)] < 0) {
+                first_region[static_cast<std::size_t>(g)] = static_cast<int>(r);
+            }
+            const mesh::Region& reg = m.regions[r];
+            for (int k = 0; k < reg.patch_count; ++k) {
+                grouped[static_cast<std::size_t>(g)].push_back(reg.first_patch + k);
+            }
+        }
+        for (std::size_t g = 0; g < grouped.size(); ++g) {
+            if (grouped[g].empty()) continue;
+            Cluster c;
+            c.region = first_region[g];
+            c.curved = true;
+            c.normal = L->group_normal[g];
+            std::tie(c.u, c.v) = plane_frame(c.normal);
+            add_cluster(c, grouped[g]);
         }
         std::size_t most = 0;
         for (const Cluster& c : clusters) most = std::max(most, static_cast<std::size_t>(c.count));
         member_dB.assign(most, 0.0);
+    }
+
+    /// Appends cluster c (its region and frame set) over `patches`: its centroid, radius and
+    /// the four quadrant groups with their visibility targets. A plane cluster's target is its
+    /// group's area-weighted centroid; a curved one's the member centroid nearest that (the
+    /// mean of points on a convex surface lies inside it, where every ray is blocked).
+    void add_cluster(Cluster c, const std::vector<int>& patches) {
+        c.first = static_cast<int>(members.size());
+        c.count = static_cast<int>(patches.size());
+        double area = 0.0;
+        for (int k : patches) {
+            const mesh::Patch& p = m.patches[static_cast<std::size_t>(k)];
+            c.centroid += p.shape_area_m2 * p.centroid;
+            area += p.shape_area_m2;
+        }
+        c.centroid /= area;
+        std::vector<int> group[4];
+        for (int k : patches) {
+            const mesh::Patch& p = m.patches[static_cast<std::size_t>(k)];
+            const dvec3 d = p.centroid - c.centroid;
+            group[(glm::dot(d, c.u) > 0.0 ? 1 : 0) + (glm::dot(d, c.v) > 0.0 ? 2 : 0)].push_back(k);
+            for (const dvec3& v : p.p) c.radius = std::max(c.radius, glm::length(v - c.centroid));
+        }
+        for (int g = 0; g < 4; ++g) {
+            c.group_first[g] = static_cast<int>(members.size()) - c.first;
+            dvec3 t(0.0);
+            double ga = 0.0;
+            for (int p : group[g]) {
+                members.push_back(p);
+                t += m.patches[static_cast<std::size_t>(p)].shape_area_m2 *
+                     m.patches[static_cast<std::size_t>(p)].centroid;
+                ga += m.patches[static_cast<std::size_t>(p)].shape_area_m2;
+            }
+            c.target[g] = ga > 0.0 ? t / ga : c.centroid;
+            if (c.curved && ga > 0.0) {
+                double nearest = 1e300;
+                dvec3 best = c.target[g];
+                for (int p : group[g]) {
+                    const dvec3& pc = m.patches[static_cast<std::size_t>(p)].centroid;
+                    const double d2 = glm::dot(pc - c.target[g], pc - c.target[g]);
+                    if (d2 < nearest) {
+                        nearest = d2;
+                        best = pc;
+                    }
+                }
+                c.target[g] = best;
+            }
+            for (int p : group[g]) {
+                for (const dvec3& v : m.patches[static_cast<std::size_t>(p)].p) {
+                    c.group_radius[g] = std::max(c.group_radius[g], glm::length(v - c.target[g]));
+                }
+            }
+        }
+        c.group_first[4] = c.count;
+        clusters.push_back(c);
     }
 
     /// One shot's shooter: a cluster, each member's exitance (lm/m^2), and per group the
@@ -283,7 +348,6 @@ struct CoarseTransport::Impl {
     /// third order in the group's size over the distance. Needs flux of one sign.
     void far_rule(Source& src) const {
         const Cluster& c = src.cluster;
-        const mesh::Region& reg = m.regions[static_cast<std::size_t>(c.region)];
         for (int g = 0; g < 4; ++g) {
             double w = 0.0, wabs = 0.0;
             dvec3 mean(0.0);
@@ -305,7 +369,7 @@ struct CoarseTransport::Impl {
                     members[static_cast<std::size_t>(c.first + k)])];
                 const double f = src.dB[k] * p.shape_area_m2 / w;
                 const auto add = [&](const dvec3& d, double weight) {
-                    const double du = glm::dot(d, reg.u), dv = glm::dot(d, reg.v);
+                    const double du = glm::dot(d, c.u), dv = glm::dot(d, c.v);
                     suu += weight * du * du;
                     suv += weight * du * dv;
                     svv += weight * dv * dv;
@@ -318,8 +382,8 @@ struct CoarseTransport::Impl {
             const double l1 = std::max(0.0, 0.5 * (suu + svv) + root),
                          l2 = std::max(0.0, 0.5 * (suu + svv) - root);
             const double angle = 0.5 * std::atan2(2.0 * suv, suu - svv);
-            const dvec3 e1 = std::cos(angle) * reg.u + std::sin(angle) * reg.v;
-            const dvec3 e2 = -std::sin(angle) * reg.u + std::cos(angle) * reg.v;
+            const dvec3 e1 = std::cos(angle) * c.u + std::sin(angle) * c.v;
+            const dvec3 e2 = -std::sin(angle) * c.u + std::cos(angle) * c.v;
             const double s1 = std::sqrt(2.0 * l1), s2 = std::sqrt(2.0 * l2);
             src.point[g][0] = mean + s1 * e1;
             src.point[g][1] = mean - s1 * e1;
@@ -346,7 +410,7 @@ struct CoarseTransport::Impl {
     double receive(const Source& src, const dvec3& q, const dvec3& n, FormFactor&& ff,
                    const dvec3* rp, const double* rw, int nr) const {
         const Cluster& c = src.cluster;
-        const dvec3& ns = m.regions[static_cast<std::size_t>(c.region)].normal;
+        const dvec3& ns = c.normal;
         double F[4] = {0.0, 0.0, 0.0, 0.0};
         for (int g = 0; g < 4; ++g) {
             const dvec3 e = q - c.target[g];
@@ -400,7 +464,7 @@ struct CoarseTransport::Impl {
     double receive_exactly(const Source& src, const dvec3& q, int kind, const dvec3& n,
                            bool group_rays, ReceiverCache& near) const {
         const Cluster& c = src.cluster;
-        const dvec3& ns = m.regions[static_cast<std::size_t>(c.region)].normal;
+        const dvec3& ns = c.normal;
         const dvec3 org = kind == 0 ? q + offset * n : q;
         const auto seen = [&](const dvec3& target) {
             return !opt.shadows || (kind == 0 && glm::dot(target - org, n) <= 0.0) ||
@@ -497,9 +561,7 @@ struct CoarseTransport::Impl {
         return receiver_response(kind, n, u) * std::max(0.0, -glm::dot(ns, u)) / (kPi * d2);
     }
 
-    [[nodiscard]] const dvec3& node_normal(std::size_t n) const {
-        return m.regions[static_cast<std::size_t>(L->region[n])].normal;
-    }
+    [[nodiscard]] const dvec3& node_normal(std::size_t n) const { return L->normal[n]; }
 
     /// A block of one region's lattice: columns a0..a1, rows b0..b1 (corners included).
     struct Block {

@@ -2,10 +2,14 @@
 
 #include "exitance/solver/enclosure.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include "exitance/solver/form_factor.h"
 #include "occluder_scene.h"
@@ -25,32 +29,47 @@ double radical_inverse(unsigned k) {
 Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch) {
     Enclosure e;
     if (m.patches.empty() || rays_per_patch <= 0) return e;
+    // A finely tessellated model needs fewer rays per patch to see whether light gets out.
+    const int per_patch = std::max(
+        std::min(rays_per_patch, Enclosure::kMinRaysPerPatch),
+        std::min<int>(rays_per_patch, static_cast<int>(Enclosure::kRayBudget /
+                                                       static_cast<long long>(m.patches.size()))));
     const EmbreeScene scene(m.occluders);
     const double offset = 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
-    for (const mesh::Patch& p : m.patches) {
-        const glm::dvec3 n = p.normal;
-        const glm::dvec3 helper = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-        const glm::dvec3 t = glm::normalize(glm::cross(helper, n)), b = glm::cross(n, t);
-        const glm::dvec3 o = p.centroid + offset * n;
-        for (int k = 0; k < rays_per_patch; ++k) {
-            // Cosine-distributed: uniform on the disc, lifted to the hemisphere.
-            const double u = (k + 0.5) / rays_per_patch,
-                         phi = 2.0 * kPi * radical_inverse(unsigned(k));
-            const double r = std::sqrt(u);
-            const glm::dvec3 d =
-                r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(1.0 - u) * n;
-            const long tri = scene.hit(o, d);
-            ++e.rays;
-            if (tri < 0) {
-                ++e.escaped;
-                continue;
+    // Counts are integers, so the sum does not depend on how the patches were split.
+    const long long escaped = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, m.patches.size(), 64), 0LL,
+        [&](const tbb::blocked_range<std::size_t>& range, long long count) {
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                const mesh::Patch& p = m.patches[i];
+                const glm::dvec3 n = p.normal;
+                const glm::dvec3 helper =
+                    std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+                const glm::dvec3 t = glm::normalize(glm::cross(helper, n)), b = glm::cross(n, t);
+                const glm::dvec3 o = p.centroid + offset * n;
+                for (int k = 0; k < per_patch; ++k) {
+                    // Cosine-distributed: uniform on the disc, lifted to the hemisphere.
+                    const double u = (k + 0.5) / per_patch,
+                                 phi = 2.0 * kPi * radical_inverse(unsigned(k));
+                    const double r = std::sqrt(u);
+                    const glm::dvec3 d =
+                        r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(1.0 - u) * n;
+                    const long tri = scene.hit(o, d);
+                    if (tri < 0) {
+                        ++count;
+                        continue;
+                    }
+                    const mesh::Region& r_hit = m.regions[static_cast<std::size_t>(
+                        m.occluders.region[static_cast<std::size_t>(tri)])];
+                    const bool two_sided = m.faces[static_cast<std::size_t>(r_hit.face)].two_sided;
+                    if (!two_sided && glm::dot(d, r_hit.normal) > 0.0) ++count;
+                }
             }
-            const mesh::Region& r_hit = m.regions[static_cast<std::size_t>(
-                m.occluders.region[static_cast<std::size_t>(tri)])];
-            const bool two_sided = m.faces[static_cast<std::size_t>(r_hit.face)].two_sided;
-            if (!two_sided && glm::dot(d, r_hit.normal) > 0.0) ++e.escaped;
-        }
-    }
+            return count;
+        },
+        std::plus<>());
+    e.rays = static_cast<long long>(per_patch) * static_cast<long long>(m.patches.size());
+    e.escaped = escaped;
     return e;
 }
 

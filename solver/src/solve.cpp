@@ -281,10 +281,12 @@ Overshoot plan_overshoot(const OvershootOptions& o, const mesh::SceneMesh& m, co
 struct LatticeCache {
     bool on = false;  ///< the two-level transport (else the texel transport)
     int stride = 1;
+    double group_size_m = 0.0;
     std::shared_ptr<const CoarseLattice> lattice;
     const std::shared_ptr<const CoarseLattice>& get(const mesh::SceneMesh& m, Solution& s) {
         if (!lattice) {
-            lattice = std::make_shared<const CoarseLattice>(build_coarse_lattice(m, stride));
+            lattice = std::make_shared<const CoarseLattice>(
+                build_coarse_lattice(m, stride, group_size_m));
             s.coarse_nodes = lattice->size();
         }
         return lattice;
@@ -521,7 +523,8 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& input,
     // The two-level transport refines by effect only (options.refine.effect): its coarse
     // nodes, not the patches, carry the light that does not make detail (docs/decisions/0009).
     // The effect is on what grids and sensors read; with none there is nothing to judge by.
-    LatticeCache two_level{options.two_level.enabled, options.two_level.stride, nullptr};
+    LatticeCache two_level{options.two_level.enabled, options.two_level.stride,
+                           options.two_level.group_size_m, nullptr};
     bool refine_left = options.refine.enabled &&
                        (!two_level.on || (options.refine.effect > 0.0 && receivers.size() > 0));
 

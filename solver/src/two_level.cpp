@@ -154,7 +154,8 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
     // block is accepted or split in four.
     std::vector<Impl::Block> blocks, next, accepted;
     for (std::size_t r = 0; r < im.m.regions.size(); ++r) {
-        if (L.columns[r] == 0 || !im.exchange->can(RegionId(cl.region), RegionId::from_index(r))) {
+        if (L.columns[r] == 0 ||
+            (!cl.curved && !im.exchange->can(RegionId(cl.region), RegionId::from_index(r)))) {
             continue;
         }
         blocks.push_back({static_cast<int>(r), 0, 0, L.columns[r] - 1, L.rows[r] - 1});
@@ -166,8 +167,10 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
             todo.push_back(n);
         }
     };
-    while (!blocks.empty()) {
-        todo.clear();
+    // The groups' nodes have no lattice to interpolate over: each is evaluated, with the
+    // first level's blocks.
+    for (const std::int32_t n : L.part_node) want(n);
+    while (!blocks.empty() || !todo.empty()) {
         for (const Impl::Block& bl : blocks) {
             for (int a : {bl.a0, bl.a1}) {
                 for (int b : {bl.b0, bl.b1}) want(im.node_at(bl.region, a, b));
@@ -227,6 +230,7 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
             }
         }
         blocks.swap(next);
+        todo.clear();
     }
     interpolated_ += im.fill_accepted(accepted, evaluated, filled, touched);
 

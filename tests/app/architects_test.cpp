@@ -6,29 +6,36 @@
 #include <cmath>
 #include <string>
 
+#include <fmt/format.h>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "../support/gltf_writer.h"
+#include "../support/icosphere.h"
 #include "../support/per_backend.h"
 #include "../support/temp_dir.h"
+#include "exitance/solver/two_level.h"
 #include "pipeline.h"
 
 namespace exitance {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 /// A 4 x 2.5 x 3 m box room, y up, in centimetres, every face facing in: the floor (y = 0,
-/// material "carpet"), the ceiling and four walls ("paint").
-std::string box_room_gltf() {
+/// material "carpet"), the ceiling and four walls ("paint"), a node each.
+std::vector<testing::GltfMesh> box_room_meshes() {
     using V = std::vector<glm::vec3>;
-    return testing::gltf(
-        {{"floor", "carpet", {V{{0, 0, 0}, {0, 0, 300}, {400, 0, 300}, {400, 0, 0}}}},
-         {"ceiling", "paint", {V{{0, 250, 0}, {400, 250, 0}, {400, 250, 300}, {0, 250, 300}}}},
-         {"wall-a", "paint", {V{{0, 0, 0}, {400, 0, 0}, {400, 250, 0}, {0, 250, 0}}}},
-         {"wall-b", "paint", {V{{0, 0, 300}, {0, 250, 300}, {400, 250, 300}, {400, 0, 300}}}},
-         {"wall-c", "paint", {V{{0, 0, 0}, {0, 250, 0}, {0, 250, 300}, {0, 0, 300}}}},
-         {"wall-d", "paint", {V{{400, 0, 0}, {400, 0, 300}, {400, 250, 300}, {400, 250, 0}}}}},
-        0.01);
+    return {{"floor", "carpet", {V{{0, 0, 0}, {0, 0, 300}, {400, 0, 300}, {400, 0, 0}}}},
+            {"ceiling", "paint", {V{{0, 250, 0}, {400, 250, 0}, {400, 250, 300}, {0, 250, 300}}}},
+            {"wall-a", "paint", {V{{0, 0, 0}, {400, 0, 0}, {400, 250, 0}, {0, 250, 0}}}},
+            {"wall-b", "paint", {V{{0, 0, 300}, {0, 250, 300}, {400, 250, 300}, {400, 0, 300}}}},
+            {"wall-c", "paint", {V{{0, 0, 0}, {0, 250, 0}, {0, 250, 300}, {0, 0, 300}}}},
+            {"wall-d", "paint", {V{{400, 0, 0}, {400, 0, 300}, {400, 250, 300}, {400, 250, 0}}}}};
+}
+
+std::string box_room_gltf() {
+    return testing::gltf(box_room_meshes(), 0.01);
 }
 
 using Architects = testing::PerBackend;
@@ -81,6 +88,170 @@ flux_lm = 10000
     EXPECT_NEAR(area, 59.0, 1e-6);
     // Closed, rho 0.5 everywhere: mean irradiance Phi / (A (1 - rho)) = 10000 / 29.5 lx.
     EXPECT_NEAR(incident / area, 10000.0 / (59.0 * 0.5), 0.01 * 10000.0 / (59.0 * 0.5));
+}
+
+/// The y-up centimetre room of box_room_gltf with a sphere of 81 920 triangles (radius 0.5 m,
+/// centred 1 m above the floor, (2, -1.5, 1) z up) as a node "ball", and a lamp 1.3 m above
+/// its centre. Returns the tessellated sphere's area (m^2).
+double room_with_ball_gltf(const testing::TempDir& dir) {
+    using V = std::vector<glm::vec3>;
+    const testing::Icosphere ball = testing::icosphere(6);
+    testing::GltfMesh sphere{"ball", "paint", {}};
+    double area = 0.0;
+    for (const auto& f : ball.faces) {
+        V tri;
+        glm::dvec3 p[3];
+        for (int k = 0; k < 3; ++k) {
+            const auto& v = ball.vertices[static_cast<std::size_t>(f[static_cast<std::size_t>(k)])];
+            p[k] = glm::dvec3(v[0], v[1], v[2]);
+            // y up in centimetres: z-up (2, -1.5, 1) m is (200, 100, 150) cm.
+            tri.emplace_back(200.0 + 50.0 * v[0], 100.0 + 50.0 * v[1], 150.0 + 50.0 * v[2]);
+        }
+        area += 0.5 * 0.25 * glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+        sphere.polygons.push_back(tri);
+    }
+    std::vector<testing::GltfMesh> meshes = box_room_meshes();
+    meshes.push_back(sphere);
+    dir.write("room.gltf", testing::gltf(meshes, 0.01));
+    return area;
+}
+
+/// Issue 22's curved object: the sphere's 81 920 facets shoot and receive as a few groups
+/// (docs/decisions/0010-curved-groups.md), and still the room's all-surface mean is the
+/// integrating sphere's, the patch areas sum to the model's, and the direct shadow on the
+/// floor is the analytic disc: no light inside 0.8 of its radius, the point source's
+/// I h / d^3 outside 1.2 of it.
+TEST_P(Architects, ACurvedObjectOfEightyThousandTrianglesShootsAndReceivesAsGroups) {
+    const testing::TempDir dir;
+    const double ball_area = room_with_ball_gltf(dir);
+    // Lamp at height h = 2.3 m, 1.3 m above the ball's centre: the shadow's radius on the
+    // floor is h tan(asin(0.5 / 1.3)) = 2.3 * 0.5 / 1.2.
+    const double h = 2.3, shadow = h * 0.5 / 1.2;
+    const double in = 0.8 * shadow, out = 1.2 * shadow;
+    const auto text = [&](bool interreflection) {
+        return std::string(R"(name = "curved-room"
+[solver]
+backend = ")") +
+               GetParam() + R"("
+[effects]
+interreflection = ")" +
+               (interreflection ? "auto" : "off") + R"("
+[[material]]
+name = "carpet"
+reflectance = 0.5
+[[material]]
+name = "paint"
+reflectance = 0.5
+[[surface]]
+name = "room"
+mesh = "room.gltf"
+material = "paint"
+[[luminaire]]
+name = "lamp"
+position = [2, -1.5, 2.3]
+flux_lm = 10000
+[[sensor]]
+name = "under"
+position = [2, -1.5, 0]
+[[sensor]]
+name = "inside"
+position = [)" +
+               fmt::format("{}", 2.0 + in) + R"(, -1.5, 0]
+[[sensor]]
+name = "outside"
+position = [)" +
+               fmt::format("{}", 2.0 + out) + R"(, -1.5, 0]
+)";
+    };
+    app::RunOptions o;
+    {
+        app::Prepared p = app::prepare(dir.write("direct.toml", text(false)), o);
+        report::RunInfo info;
+        const solver::Solution s = app::run(p, o, info);
+        const double I = 10000.0 / (4.0 * kPi), d = std::hypot(out, h);
+        EXPECT_EQ(s.sensor_lux[0], 0.0);
+        EXPECT_EQ(s.sensor_lux[1], 0.0);
+        EXPECT_NEAR(s.sensor_lux[2], I * h / (d * d * d), 1e-3 * I * h / (d * d * d));
+    }
+    app::Prepared p = app::prepare(dir.write("case.toml", text(true)), o);
+    report::RunInfo info;
+    const solver::Solution s = app::run(p, o, info);
+    const mesh::SceneMesh& m = s.refined_mesh ? *s.refined_mesh : p.mesh;
+    EXPECT_GE(m.regions.size(), 81920u);
+    // A few dozen shooters: the room's clusters and the ball's groups, not one per facet.
+    EXPECT_LT(s.coarse_shooters, 400u);
+    double area = 0.0, incident = 0.0;
+    for (std::size_t k = 0; k < m.patches.size(); ++k) {
+        area += m.patches[k].area_m2;
+        incident += s.patches[k].incident_lm;
+    }
+    const double A = 59.0 + ball_area;
+    EXPECT_NEAR(area, A, 1e-6 * A);
+    // Closed, rho 0.5 everywhere: Phi / (A (1 - rho)).
+    EXPECT_NEAR(incident / area, 10000.0 / (A * 0.5), 0.01 * 10000.0 / (A * 0.5));
+}
+
+/// A 4 x 4 x 3 m box room around the 5 120-facet icosphere, radius 0.5 m, centred at
+/// (2, 2, 1), as OBJ; `ball_extra` adds keys to the ball's surface.
+app::Prepared sphere_room(const testing::TempDir& dir, const std::string& ball_extra) {
+    const testing::Icosphere ball = testing::icosphere(4);
+    std::string obj;
+    for (const auto& v : ball.vertices) obj += fmt::format("v {} {} {}\n", v[0], v[1], v[2]);
+    for (const auto& f : ball.faces)
+        obj += fmt::format("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    dir.write("ball.obj", obj);
+    return app::prepare(dir.write("case.toml", R"(name = "groups"
+[[material]]
+name = "m"
+reflectance = 0.5
+[[surface]]
+name = "room"
+box = { min = [0, 0, 0], max = [4, 4, 3] }
+material = "m"
+[[surface]]
+name = "ball"
+mesh = "ball.obj"
+transform = { scale = 0.5, translate = [2, 2, 1] }
+material = "m"
+)" + ball_extra + R"(
+[[luminaire]]
+name = "lamp"
+position = [2, 2, 2.8]
+flux_lm = 10000
+)"),
+                        app::RunOptions{});
+}
+
+/// The sphere's centre is a corner of the half-metre cubes, so each octant of it lies in one
+/// cube, and each octant holds three of the 24 normal sectors: 24 groups, each facet within
+/// 55 degrees of its group's normal. The room's box faces join none.
+TEST(CurvedGroups, TheFacetsOfASphereJoinOneGroupPerCubeAndNormalSector) {
+    const testing::TempDir dir;
+    const app::Prepared p = sphere_room(dir, "");
+    const solver::RegionGroups g = solver::curved_groups(p.mesh, 0.5);
+    EXPECT_EQ(g.size(), 24u);
+    std::vector<int> members(g.size(), 0);
+    for (std::size_t r = 0; r < p.mesh.regions.size(); ++r) {
+        const mesh::Region& reg = p.mesh.regions[r];
+        if (reg.box_face >= 0) {
+            EXPECT_EQ(g.of_region[r], -1) << reg.name;
+            continue;
+        }
+        ASSERT_GE(g.of_region[r], 0) << reg.name;
+        const auto k = static_cast<std::size_t>(g.of_region[r]);
+        ++members[k];
+        EXPECT_GT(glm::dot(reg.normal, g.normal[k]), std::cos(55.0 * kPi / 180.0)) << reg.name;
+    }
+    // 5 120 facets over 24 sectors of equal solid angle: about 213 each.
+    for (int n : members) EXPECT_NEAR(n, 5120.0 / 24.0, 40.0);
+}
+
+/// A surface with a temperature of its own keeps its facets apart: the thermal band solves
+/// each as it is.
+TEST(CurvedGroups, FacetsWithABoundaryConditionOfTheirOwnJoinNone) {
+    const testing::TempDir dir;
+    const app::Prepared p = sphere_room(dir, "temperature_K = 320\n");
+    EXPECT_EQ(solver::curved_groups(p.mesh, 0.5).size(), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Architects, ::testing::ValuesIn(testing::backend_names()));

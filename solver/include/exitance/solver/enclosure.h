@@ -16,11 +16,15 @@ struct Enclosure {
     /// Closed: not one ray in ten thousand gets out (a shared edge may let a ray slip through
     /// in float; an opening of 1e-4 of the view is already a stiff, nearly singular problem).
     static constexpr double kClosedBelow = 1e-4;
+    /// Past this many rays in all, each patch casts fewer (but at least kMinRaysPerPatch).
+    static constexpr long long kRayBudget = 1LL << 20;
+    static constexpr int kMinRaysPerPatch = 8;
     [[nodiscard]] bool closed() const { return rays > 0 && escape_fraction() < kClosedBelow; }
 };
 
 /// Casts `rays_per_patch` cosine-distributed rays (a deterministic Hammersley set) from the
-/// centroid of every patch into its front hemisphere, with Embree against the occluders.
+/// centroid of every patch into its front hemisphere, with Embree against the occluders; fewer
+/// where that would pass Enclosure::kRayBudget in all (a model of 80 000 facets casts 12 each).
 /// Radiation that strikes the back of a one-sided surface leaves the model as surely as
 /// radiation that hits nothing: both escape.
 Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch = 64);

@@ -194,6 +194,9 @@ struct TwoLevelOptions {
     double fine_share = 0.01;
     int stride = 5;               ///< coarse nodes every this many texels
     double cluster_size_m = 1.0;  ///< coarse shooters: a region's patches within such squares
+    /// Small curved regions within cubes of this side join one group that shoots and
+    /// receives as one (curved_groups); 0: none join.
+    double group_size_m = 0.5;
 };
 
 struct SolveOptions {

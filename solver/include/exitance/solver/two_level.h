@@ -50,8 +50,44 @@ struct CoarseLattice {
     std::vector<std::int32_t> columns, rows;
     std::vector<std::int64_t> slot_base;
     std::vector<std::int32_t> slot_node;
+    /// Per node the normal it receives with: its region's, or its group's (RegionGroups).
+    std::vector<glm::dvec3> normal;
+    /// The groups of small curved regions (curved_groups) have no lattice of their own: group
+    /// g has kGroupParts parts, its texels in the quadrants about its centroid (in the plane
+    /// normal to its normal), and part k = kGroupParts g + q has one node, part_node[k] (-1
+    /// where the part has no texel that is not blind), whose hat is 1 over the part's texels.
+    /// These nodes are evaluated at every shot and receive with their part's normal.
+    static constexpr int kGroupParts = 4;
+    std::vector<std::int32_t> region_group;  ///< per region its group, or -1
+    std::vector<glm::dvec3> group_normal;    ///< area-weighted, unit
+    std::vector<glm::dvec3> group_centroid;  ///< area-weighted
+    std::vector<std::int32_t> part_node;
+    std::vector<std::int32_t> part;  ///< per node its part, or -1 for a lattice node
+    /// Per part kGroupSamples points that stand for its texels beside a shooter (part k's are
+    /// k kGroupSamples + [0, kGroupSamples)): the area-weighted centroids and unit normals of
+    /// a 4 x 4 split of its extent, weights summing to 1 (0 where empty).
+    static constexpr int kGroupSamples = 16;
+    std::vector<glm::dvec3> sample_point, sample_normal;
+    std::vector<double> sample_weight;
     [[nodiscard]] std::size_t size() const { return weight.size(); }
 };
+
+/// Small curved regions of one mesh surface joined into groups that shoot and receive as one
+/// (a column's or a chair's facets): regions smaller than a quarter of size_m^2, with no
+/// boundary condition of their own, that share a vertex, lie on one side of one surface, in
+/// one cube of side size_m and within one of 24 sectors of normal direction (at most about
+/// 55 degrees apart). Groups of one region are not formed. Visibility still comes from the
+/// real triangles (docs/decisions/0010-curved-groups.md).
+struct RegionGroups {
+    std::vector<std::int32_t> of_region;  ///< per region its group, or -1
+    std::vector<glm::dvec3> normal;       ///< per group, area-weighted, unit
+    std::vector<glm::dvec3> centroid;     ///< per group, area-weighted
+    [[nodiscard]] std::size_t size() const { return normal.size(); }
+};
+RegionGroups curved_groups(const mesh::SceneMesh& m, double size_m);
+
+/// An orthonormal frame (u, v) of the plane normal to the unit n, with u x v = n.
+std::pair<glm::dvec3, glm::dvec3> plane_frame(const glm::dvec3& n);
 
 /// Texels that see only the backs of one-sided surfaces (the floor inside a closed cabinet):
 /// 1 where none of sixteen rays over the hemisphere meets a front, the back of a two-sided
@@ -60,8 +96,9 @@ struct CoarseLattice {
 std::vector<std::uint8_t> blind_texels(const mesh::SceneMesh& m);
 
 /// The lattice of `m` with nodes every `stride` texels (>= 1; 1 makes a node per texel), over
-/// every texel that is not blind.
-CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride);
+/// every texel that is not blind, and one node per group of curved_groups(m, group_size_m)
+/// (0: no groups).
+CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride, double group_size_m = 0.0);
 
 /// Adds sum_n phi_n(t) node_H[n] to texel_H[t] for every texel.
 void add_interpolated(const CoarseLattice& lattice, const std::vector<double>& node_H,
