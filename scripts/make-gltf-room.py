@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes cases/gltf_room/room.gltf: a meeting room as an architect's tool exports it, glTF 2.0,
 y up, in centimetres (the root node scaled by 0.01). Nodes: the room's floor, ceiling and four
-walls facing in; a table (top and four legs) and a cabinet, each a closed box facing out.
+walls facing in; a table (top and four legs) and a cabinet, each a closed box facing out; a
+globe of 1 280 facets on the cabinet.
 Materials: carpet, paint, oak, laminate. Usage: scripts/make-gltf-room.py"""
 import base64
 import json
@@ -25,6 +26,38 @@ def box(x0, y0, z0, x1, y1, z1, inward=False):
     return out
 
 
+def icosphere(level, centre, radius):
+    """Triangles of an icosahedron split `level` times onto a sphere, counter-clockwise seen
+    from outside."""
+    t = (1.0 + 5.0 ** 0.5) / 2.0
+    verts = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
+             (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
+             (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
+             (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+
+    def unit(v):
+        n = sum(c * c for c in v) ** 0.5
+        return tuple(c / n for c in v)
+
+    verts = [unit(v) for v in verts]
+    for _ in range(level):
+        cache, nxt = {}, []
+
+        def mid(a, b):
+            key = (min(a, b), max(a, b))
+            if key not in cache:
+                cache[key] = len(verts)
+                verts.append(unit(tuple((verts[a][k] + verts[b][k]) / 2 for k in range(3))))
+            return cache[key]
+
+        for a, b, c in faces:
+            ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
+            nxt += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        faces = nxt
+    return [[tuple(centre[k] + radius * verts[i][k] for k in range(3)) for i in f] for f in faces]
+
+
 def main():
     W, H, D = 600.0, 300.0, 500.0  # x, y (up), z in cm
     room = box(0, 0, 0, W, H, D, inward=True)
@@ -37,6 +70,8 @@ def main():
         table += box(x, 0, z, x + 5, 72, z + 5)
     nodes.append(("table", "oak", table))
     nodes.append(("cabinet", "laminate", box(20, 0, 420, 180, 110, 480)))
+    # A glass-fibre globe on the cabinet: a finely tessellated curved object, 1 280 facets.
+    nodes.append(("globe", "laminate", icosphere(3, (150, 136, 450), 25)))
 
     data = b""
     meshes, accessors, views, gnodes, materials = [], [], [], [], []
