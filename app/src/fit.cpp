@@ -4,12 +4,44 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "settings.h"
 #include "exitance/base/stopwatch.h"
 
 namespace exitance::app {
+
+bool attach_reading(std::vector<scene::Sensor>& sensors, const scene::Sensor& reading) {
+    for (scene::Sensor& o : sensors) {
+        if (o.name != reading.name) continue;
+        const double moved = glm::length(o.position - reading.position);
+        const double turned = glm::length(o.normal - reading.normal);
+        if (moved > kSameSensorM || turned > kSameSensorNormal) {
+            throw scene::InputError(
+                reading.loc,
+                fmt::format("sensor '{}' is at ({}, {}, {}) facing ({}, {}, {}) here but at ({}, "
+                            "{}, {}) facing ({}, {}, {}) in the case file ({}): a reading "
+                            "attaches to a sensor of the case only where their positions agree "
+                            "within 1 mm and their normals within 1e-3; rename one or make them "
+                            "agree",
+                            reading.name, reading.position.x, reading.position.y,
+                            reading.position.z, reading.normal.x, reading.normal.y,
+                            reading.normal.z, o.position.x, o.position.y, o.position.z, o.normal.x,
+                            o.normal.y, o.normal.z, o.loc.str()));
+        }
+        if (o.measured_lux && *o.measured_lux != *reading.measured_lux) {
+            throw scene::InputError(
+                reading.loc,
+                fmt::format("sensor '{}' reads {} lx here but measured_lux = {} in the case "
+                            "file ({}): give its reading in one place",
+                            reading.name, *reading.measured_lux, *o.measured_lux, o.loc.str()));
+        }
+        o.measured_lux = reading.measured_lux;
+        return true;
+    }
+    return false;
+}
 
 FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measurements,
                 report::RunInfo& info) {
@@ -21,14 +53,7 @@ FitRun fit_case(Prepared& p, const RunOptions& options, const std::string& measu
     }
     if (!measurements.empty()) {
         for (scene::Sensor& s : calibration::read_measurements(measurements)) {
-            for (const scene::Sensor& o : c.sensors) {
-                if (o.name == s.name) {
-                    throw scene::InputError(s.loc, fmt::format("sensor '{}' is already in the case "
-                                                               "file ({})",
-                                                               s.name, o.loc.str()));
-                }
-            }
-            c.sensors.push_back(std::move(s));
+            if (!attach_reading(c.sensors, s)) c.sensors.push_back(std::move(s));
         }
     }
     std::vector<scene::Sensor> measured;

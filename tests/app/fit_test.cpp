@@ -3,6 +3,7 @@
 // reported and not fitted, and the measurements file's errors.
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -222,6 +223,60 @@ TEST_F(Fit, HuberResistsABadReadingAndAnUnseenMaterialIsNotFitted) {
     for (const auto& w : r.warnings) warned |= w.find("'tile'") != std::string::npos;
     EXPECT_TRUE(warned);
     EXPECT_NEAR(fitted(r, "ceiling"), kCeiling, 0.02);
+}
+
+TEST_F(Fit, ReadingsInACsvAttachToTheCaseSensorsOfTheirNames) {
+    // The case keeps its twelve sensors (no readings); the CSV gives a reading for each, at
+    // their positions (one 0.5 mm off, within the 1 mm allowed) and normals.
+    std::string csv = "name,x,y,z,nx,ny,nz,lux\n";
+    std::vector<scene::Sensor> sensors = fit_case_->c.sensors;
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+        const scene::Sensor& o = sensors[k];
+        csv += fmt::format("{},{},{},{},{},{},{},{}\n", o.name,
+                           o.position.x + (k == 3 ? 5e-4 : 0.0), o.position.y, o.position.z,
+                           o.normal.x, o.normal.y, o.normal.z, (*truth_)[k]);
+    }
+    const std::filesystem::path file = dir_->write("readings.csv", csv);
+    for (const scene::Sensor& r : calibration::read_measurements(file.string())) {
+        EXPECT_TRUE(attach_reading(sensors, r)) << r.name;
+    }
+    ASSERT_EQ(sensors.size(), 12u);
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+        ASSERT_TRUE(sensors[k].measured_lux) << sensors[k].name;
+        EXPECT_EQ(*sensors[k].measured_lux, (*truth_)[k]);
+    }
+    // The fit on them is the fit on readings given in the case.
+    const calibration::FitResult r = fit(sensors);
+    EXPECT_NEAR(fitted(r, "wall"), kWall, 0.02);
+    EXPECT_NEAR(fitted(r, "floor"), kFloor, 0.02);
+    EXPECT_NEAR(fitted(r, "ceiling"), kCeiling, 0.02);
+
+    // 2 mm away, or facing another way: an error at the CSV's line naming the case's.
+    const auto refused = [&](const std::string& row) {
+        const std::filesystem::path bad =
+            dir_->write("bad.csv", "name,x,y,z,nx,ny,nz,lux\n" + row + "\n");
+        std::vector<scene::Sensor> s = fit_case_->c.sensors;
+        try {
+            attach_reading(s, calibration::read_measurements(bad.string()).front());
+        } catch (const scene::InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    const scene::Sensor& s0 = fit_case_->c.sensors[0];
+    const std::string moved = refused(
+        fmt::format("S0,{},{},{},0,0,1,100", s0.position.x + 2e-3, s0.position.y, s0.position.z));
+    EXPECT_NE(moved.find("bad.csv:2:1"), std::string::npos) << moved;
+    EXPECT_NE(moved.find("sensor 'S0' is at"), std::string::npos) << moved;
+    EXPECT_NE(moved.find(s0.loc.str()), std::string::npos) << moved;
+    const std::string turned =
+        refused(fmt::format("S0,{},{},{},0,1,0,100", s0.position.x, s0.position.y, s0.position.z));
+    EXPECT_NE(turned.find("bad.csv:2:1"), std::string::npos) << turned;
+    // A name the case does not have is a sensor of its own.
+    std::vector<scene::Sensor> s = fit_case_->c.sensors;
+    const std::filesystem::path extra =
+        dir_->write("extra.csv", "name,x,y,z,nx,ny,nz,lux\nnew,1,1,1,0,0,1,50\n");
+    EXPECT_FALSE(attach_reading(s, calibration::read_measurements(extra.string()).front()));
 }
 
 TEST(FitInput, MeasurementsFileErrorsNameTheLine) {
