@@ -96,7 +96,8 @@ RegionGroups curved_groups(const mesh::SceneMesh& m, double size_m) {
     }
     std::vector<int> members(nr, 0);
     for (std::size_t r = 0; r < nr; ++r) {
-        if (candidate[r]) ++members[static_cast<std::size_t>(find_root(parent, static_cast<int>(r)))];
+        if (candidate[r])
+            ++members[static_cast<std::size_t>(find_root(parent, static_cast<int>(r)))];
     }
     std::vector<int> group_of_root(nr, -1);
     std::vector<dvec3> sum, centre;
@@ -116,7 +117,8 @@ RegionGroups curved_groups(const mesh::SceneMesh& m, double size_m) {
         const auto gi = static_cast<std::size_t>(id);
         sum[gi] += m.regions[r].area_m2 * m.regions[r].normal;
         for (int k = 0; k < m.regions[r].patch_count; ++k) {
-            const mesh::Patch& p = m.patches[static_cast<std::size_t>(m.regions[r].first_patch + k)];
+            const mesh::Patch& p =
+                m.patches[static_cast<std::size_t>(m.regions[r].first_patch + k)];
             centre[gi] += p.shape_area_m2 * p.centroid;
             area[gi] += p.shape_area_m2;
         }

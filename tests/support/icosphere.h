@@ -20,12 +20,11 @@ struct Icosphere {
 inline Icosphere icosphere(int level) {
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
     Icosphere s;
-    s.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                  {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    s.faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-               {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-               {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-               {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    s.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                  {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    s.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+               {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+               {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     const auto unit = [](std::array<double, 3> p) {
         const double n = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
         return std::array<double, 3>{p[0] / n, p[1] / n, p[2] / n};
@@ -39,8 +38,8 @@ inline Icosphere icosphere(int level) {
             const auto it = mid.find(key);
             if (it != mid.end()) return it->second;
             const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-            v.push_back(unit({(v[ua][0] + v[ub][0]) / 2, (v[ua][1] + v[ub][1]) / 2,
-                              (v[ua][2] + v[ub][2]) / 2}));
+            v.push_back(unit(
+                {(v[ua][0] + v[ub][0]) / 2, (v[ua][1] + v[ub][1]) / 2, (v[ua][2] + v[ub][2]) / 2}));
             return mid[key] = static_cast<int>(v.size()) - 1;
         };
         std::vector<std::array<int, 3>> next;
