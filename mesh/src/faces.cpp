@@ -7,7 +7,9 @@
 #include <map>
 
 #include <fmt/format.h>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "mesh_io.h"
 #include "scene_mesh_steps.h"
@@ -177,6 +179,26 @@ void add_mesh_faces(const scene::Case& c, const scene::Surface& s, int surface,
         if (!r.segments.empty()) out.push_back(std::move(r));
     }
 }
+/// Every point of the surface's faces, after its transform and units, within
+/// scene::kMaxCoordinateM of the origin (the case file's keys are checked as they are read).
+void check_range(const scene::Surface& s, const std::vector<FaceInput>& faces, std::size_t first) {
+    for (std::size_t k = first; k < faces.size(); ++k) {
+        for (const auto& loop : faces[k].loops) {
+            for (const dvec3& p : loop) {
+                if (glm::all(glm::lessThanEqual(glm::abs(p), dvec3(scene::kMaxCoordinateM)))) {
+                    continue;
+                }
+                throw scene::InputError(
+                    s.shape_loc,
+                    fmt::format("surface '{}' reaches ({:g}, {:g}, {:g}) m{}: coordinates must "
+                                "lie within 1e6 m of the origin after every transform and unit",
+                                s.name, p.x, p.y, p.z,
+                                s.transform.is_identity() ? "" : " after its transform"));
+            }
+        }
+    }
+}
+
 }  // namespace
 
 void collect_faces(const scene::Case& c, std::vector<FaceInput>& faces,
@@ -184,6 +206,7 @@ void collect_faces(const scene::Case& c, std::vector<FaceInput>& faces,
     for (std::size_t si = 0; si < c.surfaces.size(); ++si) {
         const scene::Surface& s = c.surfaces[si];
         const int surface = static_cast<int>(si);
+        const std::size_t first_face = faces.size();
         auto simple = [&](std::vector<std::vector<dvec3>> loops) {
             FaceInput in;
             in.name = s.name;
@@ -219,6 +242,7 @@ void collect_faces(const scene::Case& c, std::vector<FaceInput>& faces,
                 add_mesh_faces(c, s, surface, faces, warnings, patch_size_m);
                 break;
         }
+        check_range(s, faces, first_face);
     }
 }
 

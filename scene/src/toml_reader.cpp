@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 
+#include "exitance/scene/case.h"
 #include "suggest.h"
 
 namespace exitance::scene::detail {
@@ -184,7 +185,14 @@ glm::dvec3 Reader::vec3(const toml::node& n, const Scope& s, std::string_view ke
     }
     glm::dvec3 out{0.0};
     for (int i = 0; i < 3; ++i) {
-        out[i] = number(*a->get(static_cast<std::size_t>(i)), s, fmt::format("{}[{}]", key, i));
+        const toml::node& e = *a->get(static_cast<std::size_t>(i));
+        out[i] = number(e, s, fmt::format("{}[{}]", key, i));
+        if (std::abs(out[i]) > kMaxCoordinateM) {
+            static_assert(kMaxCoordinateM == 1e6, "the message says 1e6");
+            fail(e, fmt::format("{} is {:g}: coordinates and lengths must lie within 1e6 m of "
+                                "the origin",
+                                s.field(fmt::format("{}[{}]", key, i)), out[i]));
+        }
     }
     return out;
 }

@@ -432,7 +432,30 @@ TEST_F(Cli, EveryFileOfTheBadInputCorpusExitsTwoWithFileAndLine) {
         });
         EXPECT_TRUE(clean) << name << ": " << r.output;
     }
-    EXPECT_EQ(cases, 22);
+    EXPECT_EQ(cases, 24);
+}
+
+TEST_F(Cli, CoordinatesBeyondAMillionMetresAreRefusedAtTheirKeyOrSurface) {
+    const fs::path corpus = fs::path(EXITANCE_SOURCE_DIR) / "tests/data/bad";
+    const auto first_line = [&](const char* name) {
+        const Result r = exitance("solve " + (corpus / name).string() + " --quiet --out " +
+                                  (dir_ / name).string());
+        EXPECT_EQ(r.code, 2) << r.output;
+        EXPECT_FALSE(fs::exists(dir_ / name));
+        return r.output.substr(0, r.output.find('\n'));
+    };
+    const std::string limit = "coordinates and lengths must lie within 1e6 m of the origin";
+    EXPECT_EQ(first_line("overflow.toml"),
+              (corpus / "overflow.toml").string() +
+                  ":7:40: error: rectangle.u[0] of surface 'r' is 1e+308: " + limit);
+    EXPECT_EQ(first_line("huge.toml"),
+              (corpus / "huge.toml").string() +
+                  ":6:31: error: box.max[0] of surface 'r' is 1e+308: " + limit);
+    EXPECT_EQ(first_line("far_transform.toml"),
+              (corpus / "far_transform.toml").string() +
+                  ":7:1: error: surface 'r' reaches (1e+07, 0, 0) m after its transform: "
+                  "coordinates must lie within 1e6 m of the origin after every transform and "
+                  "unit");
 }
 
 TEST_F(Cli, ACaseWithNoSurfaceOrNothingThatEmitsIsRefused) {

@@ -131,6 +131,11 @@ struct Transform {
 enum class ShapeKind { box, rectangle, polygon, mesh };
 
 /// Names of the six box faces, in the order mesh/ builds them.
+/// How far from the origin any coordinate or length may reach (m), in the case file and after
+/// every transform and unit: beyond it double precision no longer resolves a texel, and
+/// squares of lengths overflow long before 1e308.
+inline constexpr double kMaxCoordinateM = 1e6;
+
 inline constexpr const char* kBoxFaces[6] = {"floor", "ceiling", "x-", "x+", "y-", "y+"};
 
 /// Single clear glass (docs/daylight.md): its refractive index, and the most it lets through
