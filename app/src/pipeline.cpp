@@ -219,8 +219,9 @@ std::vector<CheckResult> check_expectations(const Prepared& p, const solver::Sol
                 r.closure = true;
                 const auto& en = s.energy;
                 if (en.emitted_lm > 0.0 || !s.thermal.on) {
-                    // Closed scene: everything emitted is absorbed or still unshot; what
-                    // escaped (discretisation error in a closed scene) counts against it.
+                    // Closed scene: everything emitted is absorbed or still unshot; the
+                    // discretisation's error (and any light through openings) counts against
+                    // it.
                     r.what = "energy balance (absorbed + unshot = emitted)";
                     r.got = en.emitted_lm > 0.0
                                 ? std::abs(en.emitted_lm - en.absorbed_lm - en.unshot_lm) /

@@ -191,13 +191,19 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
     for (const auto& [label, v] :
          {std::pair{"emitted", e.emitted_lm}, std::pair{"absorbed", e.absorbed_lm},
           std::pair{"escaped (left the scene)", e.escaped_lm},
+          std::pair{"discretisation (elements over or under shots)", e.discretisation_lm},
           std::pair{"unshot (still to shoot)", e.unshot_lm}}) {
         h << "<tr><th class=\"l\">" << label << "</th>" << td(fmt::format("{:.6g} lm", v))
           << "</tr>\n";
     }
     h << "<tr><th class=\"l\">balance error</th>" << td(fmt::format("{:.2g}", e.balance_error()))
-      << "</tr>\n</table>\n<p>balance error = |emitted − absorbed − escaped − unshot| / "
-         "emitted.</p>\n";
+      << "</tr>\n</table>\n<p>balance error = |emitted − absorbed − escaped − discretisation − "
+         "unshot| / emitted. In a closed scene no light leaves but through openings, so what "
+         "the shots' elements count above (negative) or below what was shot is the "
+         "discretisation's error: texels and nodes sample each shot's light at points, and "
+         "their sum differs from the shot's flux by that much. It shrinks with the texel size. "
+         "In an open scene it cannot be told from light that escapes, and is counted there, "
+         "unless the elements counted more than was shot.</p>\n";
 
     // Surfaces.
     h << "<h2 id=\"surfaces\">Surfaces</h2>\n<table>\n<tr><th class=\"l\">surface</th>"

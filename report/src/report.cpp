@@ -99,11 +99,10 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
                   {"coarse_evaluated", s.coarse_evaluated},
                   {"coarse_interpolated", s.coarse_interpolated},
                   {"closure_lm", s.closure_lm}};
-    j["energy"] = {{"emitted_lm", s.energy.emitted_lm},
-                   {"absorbed_lm", s.energy.absorbed_lm},
-                   {"escaped_lm", s.energy.escaped_lm},
-                   {"unshot_lm", s.energy.unshot_lm},
-                   {"balance_error", s.energy.balance_error()}};
+    j["energy"] = {
+        {"emitted_lm", s.energy.emitted_lm}, {"absorbed_lm", s.energy.absorbed_lm},
+        {"escaped_lm", s.energy.escaped_lm}, {"discretisation_lm", s.energy.discretisation_lm},
+        {"unshot_lm", s.energy.unshot_lm},   {"balance_error", s.energy.balance_error()}};
     j["memory_mb"] = peak_memory_mb();
     const Timing& t = info.timing;
     j["timing_s"] = {{"load", t.load},
@@ -294,10 +293,10 @@ std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
     if (s.thermal.on && !s.thermal.overshoot.empty())
         line("overshoot (thermal) " + s.thermal.overshoot);
     line(
-        fmt::format("energy    emitted {:.6g} lm, absorbed {:.6g} lm, escaped {:.4g} lm, unshot "
-                    "{:.4g} lm, balance error {:.2g}",
+        fmt::format("energy    emitted {:.6g} lm, absorbed {:.6g} lm, escaped {:.4g} lm, "
+                    "discretisation {:.4g} lm, unshot {:.4g} lm, balance error {:.2g}",
                     s.energy.emitted_lm, s.energy.absorbed_lm, s.energy.escaped_lm,
-                    s.energy.unshot_lm, s.energy.balance_error()));
+                    s.energy.discretisation_lm, s.energy.unshot_lm, s.energy.balance_error()));
     const Timing& t = info.timing;
     line(
         fmt::format("time      load {:.3f} s, mesh {:.3f} s, direct {:.3f} s, solve {:.3f} s, "

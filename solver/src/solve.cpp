@@ -171,7 +171,8 @@ double PointSource::intensity_cd(const glm::dvec3& dir) const {
 
 double Energy::balance_error() const {
     if (emitted_lm <= 0.0) return 0.0;
-    return std::abs(emitted_lm - absorbed_lm - escaped_lm - unshot_lm) / emitted_lm;
+    return std::abs(emitted_lm - absorbed_lm - escaped_lm - discretisation_lm - unshot_lm) /
+           emitted_lm;
 }
 
 namespace {
@@ -230,6 +231,7 @@ struct BandOutcome {
     Band band;  ///< in the final texel order
     std::vector<double> H, virtual_H;
     Energy energy;
+    double through_openings_lm = 0.0;  ///< of energy.escaped_lm: daylight out through openings
     long long shots = 0;
     bool converged = true;
     double unshot_fraction = 0.0;  ///< sum |unshot| / sum |emitted|
@@ -446,7 +448,10 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     }
     out.solve_s = seconds_since(t0);
     out.converged = unshot <= target;
-    count_through_openings(m, sources.openings, out.H, absorbed, escaped);
+    CompensatedSum through;
+    count_through_openings(m, sources.openings, out.H, absorbed, through);
+    out.through_openings_lm = through.value();
+    escaped.add(through.value());
     out.energy = {emitted.value(), absorbed.value(), escaped.value(), unshot_signed};
     out.unshot_fraction = total > 0.0 ? unshot / total : 0.0;
     return out;
@@ -492,6 +497,7 @@ BandOutcome shoot_channels(const scene::Case& c, const EffectPlan& plan, mesh::S
         sums[1].add(w * ch.energy.absorbed_lm);
         sums[2].add(w * ch.energy.escaped_lm);
         sums[3].add(w * ch.energy.unshot_lm);
+        out.through_openings_lm += w * ch.through_openings_lm;
         out.shots += ch.shots;
         out.converged = out.converged && ch.converged;
         out.unshot_fraction = std::max(out.unshot_fraction, ch.unshot_fraction);
@@ -673,6 +679,18 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& input,
     s.overshoot = light.overshoot;
     s.converged = light.converged && s.thermal.converged;
     s.energy = light.energy;
+    {
+        // What the shots' elements missed of what was shot, beside the openings' light: in a
+        // closed scene all of it is the discretisation's error; in an open one a part of it
+        // left the scene, except where it is negative (the elements counted more than was
+        // shot), which no escape explains.
+        const double missed = s.energy.escaped_lm - light.through_openings_lm;
+        if (s.energy.emitted_lm != 0.0 &&
+            (missed < 0.0 || escape_fraction() < Enclosure::kClosedBelow)) {
+            s.energy.discretisation_lm = missed;
+            s.energy.escaped_lm = light.through_openings_lm;
+        }
+    }
     s.unshot_fraction = light.unshot_fraction;
     s.stage = backend.times();
     s.stage.projection += s.coarse_stage.projection;

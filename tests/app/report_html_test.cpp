@@ -2,6 +2,7 @@
 // scripts/setup.sh), the page of cases/office must load with no console message, every image
 // must decode, and it must show the figures summary.json holds. A fit run adds its section.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -118,6 +119,15 @@ TEST_F(ReportHtml, TheOfficeReportLoadsInChromiumWithItsImagesAndFigures) {
     EXPECT_NE(page.dom.find(
                   fmt::format("<td>{:.2g}</td>", summary["energy"]["balance_error"].get<double>())),
               std::string::npos);
+    // Escaped light is never negative: where the shots' elements count more than was shot,
+    // that is the discretisation's (the office at quality normal: -7.8 lm of 18 029), and
+    // the page shows it.
+    const double escaped = summary["energy"]["escaped_lm"].get<double>();
+    const double d = summary["energy"]["discretisation_lm"].get<double>();
+    EXPECT_GE(escaped, 0.0);
+    EXPECT_LE(d, 0.0);
+    EXPECT_TRUE(escaped == 0.0 || d == 0.0) << escaped << " " << d;
+    EXPECT_NE(page.dom.find(fmt::format("<td>{:.6g} lm</td>", d)), std::string::npos);
     // Self-contained: nothing is fetched from anywhere.
     const std::string html = read(out / "report.html");
     EXPECT_EQ(html.find("src=\"http"), std::string::npos);

@@ -107,10 +107,12 @@ TEST(EnergyBalance, ClosedNonConvexRoomConservesEnergy) {
     ASSERT_TRUE(s.converged);
     // The accounting identity holds to rounding.
     EXPECT_LT(s.energy.balance_error(), 1e-9);
-    // What escapes a closed room is discretisation error only (texel quadrature of the form
-    // factors near each shooter's edges); it must stay small.
-    EXPECT_LT(std::abs(s.energy.escaped_lm) / s.energy.emitted_lm, 1e-2);
-    // Furnace-like check: mean illuminance = Phi (1 - unshot - escaped) / (A (1 - rho)).
+    // Nothing escapes a closed room: what the shots' texels miscount is the discretisation's
+    // error (texel quadrature of the form factors near each shooter's edges), reported as
+    // such, and it must stay small.
+    EXPECT_EQ(s.energy.escaped_lm, 0.0);
+    EXPECT_LT(std::abs(s.energy.discretisation_lm) / s.energy.emitted_lm, 1e-2);
+    // Furnace-like check: mean illuminance = (Phi - unshot - discretisation) / (A (1 - rho)).
     double area = 0, ha = 0;
     for (std::size_t t = 0; t < m.texels.size(); ++t) {
         area += m.texels.area_m2[t];
@@ -118,7 +120,7 @@ TEST(EnergyBalance, ClosedNonConvexRoomConservesEnergy) {
     }
     EXPECT_NEAR(area, 2 * 12.0 + 2.5 * 16.0, 1e-9);
     const double expected =
-        (s.energy.emitted_lm - s.energy.unshot_lm - s.energy.escaped_lm) / (area * 0.4);
+        (s.energy.emitted_lm - s.energy.unshot_lm - s.energy.discretisation_lm) / (area * 0.4);
     EXPECT_NEAR(ha / area, expected, 1e-6 * expected);
     for (double h : s.texel_H) ASSERT_TRUE(std::isfinite(h) && h >= 0.0);
 }

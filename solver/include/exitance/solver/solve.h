@@ -23,7 +23,14 @@ struct Energy {
     double absorbed_lm = 0.0;
     double escaped_lm = 0.0;
     double unshot_lm = 0.0;
-    /// |emitted - absorbed - escaped - unshot| / emitted (0 when nothing is emitted).
+    /// In a closed scene nothing escapes but daylight through openings: what the shots'
+    /// elements counted above (< 0) or below what was shot is this, the discretisation's
+    /// error, and escaped_lm is only the light through openings. In an open scene the two
+    /// cannot be told apart and escaped_lm holds both, unless the elements counted more than
+    /// was shot: that negative part is the discretisation's alone, and is reported here.
+    double discretisation_lm = 0.0;
+    /// |emitted - absorbed - escaped - discretisation - unshot| / emitted (0 when nothing is
+    /// emitted).
     [[nodiscard]] double balance_error() const;
 };
 
