@@ -1,6 +1,8 @@
 #include "batch.h"
+#include "interrupt.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -11,6 +13,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -88,8 +91,19 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    // The case learns whose it is, so that it stops when the batch dies (interrupt.h).
+    const std::string parent = fmt::format("{}={}", kBatchParentEnv, ::getpid());
+    std::vector<char*> env;
+    for (char** e = environ; *e != nullptr; ++e) {
+        if (std::strncmp(*e, kBatchParentEnv, std::strlen(kBatchParentEnv)) != 0 ||
+            (*e)[std::strlen(kBatchParentEnv)] != '=') {
+            env.push_back(*e);
+        }
+    }
+    env.push_back(const_cast<char*>(parent.c_str()));
+    env.push_back(nullptr);
     pid_t pid = -1;
-    const int rc = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), env.data());
     posix_spawn_file_actions_destroy(&actions);
     return rc == 0 ? pid : -1;
 }
@@ -221,6 +235,11 @@ BatchRun run_batch(
     std::map<pid_t, Child> running;
     std::size_t next = 0;
     while (next < todo.size() || !running.empty()) {
+        if (interrupted()) {
+            // Stop the cases under way (each writes nothing once stopped) and start no more.
+            for (const auto& [pid, child] : running) ::kill(pid, SIGTERM);
+            next = todo.size();
+        }
         while (next < todo.size() && static_cast<int>(running.size()) < jobs) {
             const std::size_t k = todo[next++];
             report::BatchRow& row = run.rows[k];
@@ -246,6 +265,7 @@ BatchRun run_batch(
         if (running.empty()) continue;
         int status = 0;
         const pid_t pid = waitpid(-1, &status, 0);
+        if (pid < 0 && errno == EINTR) continue;  // a signal: stopped above
         if (pid < 0) break;
         const auto child = running.find(pid);
         if (child == running.end()) continue;
@@ -264,6 +284,16 @@ BatchRun run_batch(
             read_summary(o.out / row.case_name, row);
         }
         finish(k);
+    }
+    if (interrupted()) {
+        std::size_t complete = 0;
+        for (const report::BatchRow& r : run.rows) complete += r.status == "ok" ? 1 : 0;
+        throw_if_interrupted(
+            "during the batch",
+            fmt::format("{} of {} cases are complete in {} (batch.csv lists them); the cases under "
+                        "way were stopped (a stopped case writes nothing, or only whole files); "
+                        "`batch --resume` runs the cases without a complete summary.json",
+                        complete, files.size(), o.out.string()));
     }
     report::write_batch(
         o.out, finished(),

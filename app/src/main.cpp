@@ -18,6 +18,7 @@
 #include "exitance/solver/exchange.h"
 #include "batch.h"
 #include "fit.h"
+#include "interrupt.h"
 #include "pipeline.h"
 #include "settings.h"
 #include "sweep.h"
@@ -81,6 +82,7 @@ int report_stop(const app::Prepared& p, const solver::Solution& s) {
 int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
     const app::RunOptions o = run_options(a);
     app::Prepared p = app::prepare(a.case_path, o);
+    app::throw_if_interrupted("while reading and meshing the case", "nothing was written");
     print_warnings(p);
     if (const std::string why = app::nothing_emits(p); !why.empty()) {
         throw scene::InputError({p.c.path.string(), 1, 1}, why);
@@ -90,7 +92,12 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg) {
     const std::filesystem::path out =
         out_arg.empty() ? std::filesystem::path("out") / p.c.name : std::filesystem::path(out_arg);
     const std::vector<solver::ViewImage> views = app::render_views(p, s, info);
+    app::throw_if_interrupted("while drawing the views", "nothing was written");
     report::write_outputs(out, p.c, p.mesh, p.plan, s, info, views);
+    app::throw_if_interrupted(
+        "while writing the report",
+        fmt::format("the report in {} is complete (each file is written whole, then renamed)",
+                    out.string()));
     std::fputs(report::format_summary(p.c, p.mesh, p.plan, s, info).c_str(), stdout);
     for (const solver::ViewImage& v : views) {
         std::printf("view      %s: %dx%d, drawn by %s in %.3f s, views/%s.png\n", v.name.c_str(),
@@ -475,6 +482,7 @@ int main(int argc, char** argv) {
     }
 
     const solver::ThreadLimit threads(a.threads);
+    app::install_interrupt_handlers();
     try {
         if (*solve) return cmd_solve(a, out);
         if (*check) return cmd_check(a);
@@ -488,6 +496,9 @@ int main(int argc, char** argv) {
     } catch (const scene::InputError& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return kBadInput;
+    } catch (const app::Interrupted& e) {
+        std::fprintf(stderr, "exitance: %s\n", e.what());
+        return 128 + e.signal();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "exitance: error: %s\n", e.what());
         return kFailure;

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "interrupt.h"
 #include "settings.h"
 #include "exitance/base/stopwatch.h"
 
@@ -145,14 +146,14 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
         bar = std::make_unique<ProgressLine>(so.converge,
                                              options.progress == RunOptions::Progress::live);
     }
-    solver::Progress progress;
-    if (bar) {
-        progress = [&](const char* stage, long long shots, double u) {
-            return bar->update(stage, shots, u);
-        };
-    }
+    // Polled at every shot: a SIGINT or SIGTERM stops the solve at the next one.
+    const solver::Progress progress = [&](const char* stage, long long shots, double u) {
+        if (bar) bar->update(stage, shots, u);
+        return !interrupted();
+    };
     solver::Solution s = solver::solve(p.c, p.mesh, p.grids, p.plan, *backend, so, progress);
     bar.reset();
+    throw_if_interrupted("during the solve", "nothing was written");
     // The results are on the refined mesh where refinement changed it: it becomes the case's.
     if (s.refined_mesh) {
         p.mesh = std::move(*s.refined_mesh);

@@ -10,11 +10,17 @@
 #include "text.h"
 #include "exitance/base/stopwatch.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <stdexcept>
+#include <vector>
+#include <cstring>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -41,17 +47,28 @@ std::string num(double x) {
 void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
     const std::filesystem::path tmp =
         path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-            throw std::runtime_error(fmt::format("cannot write {}", path.string()));
+    // POSIX calls, for the system's reason when one fails (a full disk, a folder that is not
+    // writable).
+    const auto fail = [&](int err) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw std::runtime_error(
+            fmt::format("cannot write {}: {}", path.string(), std::strerror(err)));
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) fail(errno);
+    for (std::size_t done = 0; done < text.size();) {
+        const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = n < 0 ? errno : EIO;
+            ::close(fd);
+            fail(err);
         }
+        done += static_cast<std::size_t>(n);
     }
-    std::filesystem::rename(tmp, path);
+    if (::close(fd) != 0) fail(errno);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) fail(errno);
 }
 
 double peak_memory_mb() {
@@ -180,11 +197,58 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
     return j;
 }
 
+namespace {
+void write_all_outputs(const std::filesystem::path& dir, const scene::Case& c,
+                       const mesh::SceneMesh& m, const solver::EffectPlan& plan,
+                       const solver::Solution& s, RunInfo& info,
+                       const std::vector<solver::ViewImage>& views);
+}  // namespace
+
 void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
                    const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
                    const std::vector<solver::ViewImage>& views) {
+    // Everything or nothing: where a file cannot be written (a full disk, a folder that is not
+    // writable) what this run wrote is removed again, the folder too where it made it.
+    const bool existed = std::filesystem::exists(dir);
+    std::set<std::filesystem::path> before;
+    std::error_code ec;
+    if (existed) {
+        for (const auto& e : std::filesystem::recursive_directory_iterator(dir, ec))
+            before.insert(e.path());
+    }
+    try {
+        write_all_outputs(dir, c, m, plan, s, info, views);
+    } catch (const std::exception& e) {
+        if (!existed) {
+            std::filesystem::remove_all(dir, ec);
+        } else {
+            std::vector<std::filesystem::path> made;
+            for (const auto& f : std::filesystem::recursive_directory_iterator(dir, ec)) {
+                if (!before.count(f.path())) made.push_back(f.path());
+            }
+            // Deepest first, so that a folder this run made goes after its files.
+            std::sort(made.rbegin(), made.rend());
+            for (const auto& f : made) std::filesystem::remove(f, ec);
+        }
+        throw;
+    }
+}
+
+namespace {
+
+void write_all_outputs(const std::filesystem::path& dir, const scene::Case& c,
+                       const mesh::SceneMesh& m, const solver::EffectPlan& plan,
+                       const solver::Solution& s, RunInfo& info,
+                       const std::vector<solver::ViewImage>& views) {
     const auto t0 = std::chrono::steady_clock::now();
-    std::filesystem::create_directories(dir);
+    std::error_code made;
+    std::filesystem::create_directories(dir, made);
+    if (made) {
+        throw std::runtime_error(
+            fmt::format("cannot make the output folder {}: {}", dir.string(), made.message()));
+    }
+    // summary.json marks a complete report (it is written last): an earlier run's goes first.
+    std::filesystem::remove(dir / "summary.json", made);
 
     const bool thermal = s.thermal.on;
     std::string text =
@@ -256,6 +320,8 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const
     info.timing.total += info.timing.report;
     write_file_atomic(dir / "summary.json", summary_json(c, m, plan, s, info).dump(2) + "\n");
 }
+
+}  // namespace
 
 std::string format_summary(const scene::Case& c, const mesh::SceneMesh& m,
                            const solver::EffectPlan& plan, const solver::Solution& s,

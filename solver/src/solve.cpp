@@ -328,10 +328,15 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     };
 
     auto t0 = std::chrono::steady_clock::now();
+    bool stopped = false;
     for (const PointSource& p : sources.points) {
         emitted.add(p.flux_lm);
         gross.add(std::abs(p.flux_lm));
         tally(backend.shoot_point(p));
+        if (progress && !progress("direct", s.shots, 1.0)) {
+            stopped = true;
+            break;
+        }
     }
     for (const Opening& o : sources.openings) {
         for (const mesh::Patch& shooter : o.shooters) {
@@ -393,8 +398,7 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
     if (refine_mesh && out.shots > 0) checkpoint(true);
     double unshot = backend.unshot_magnitude_lm();
     const double fine_flux = two_level.on ? options.two_level.fine_share * total : 0.0;
-    bool stopped = false;
-    while (unshot > target && s.shots < options.max_shots) {
+    while (!stopped && unshot > target && s.shots < options.max_shots) {
         if (refine_mesh && checkpoints_done == 0 && out.shots >= emitters) checkpoint(true);
         if (refine_mesh && !two_level.on && checkpoints_done == 1 && unshot <= 10.0 * target) {
             checkpoint(false);
@@ -405,8 +409,7 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         tally(backend.shoot_patch(patch, ov.on ? (ov.omega - 1.0) * flux : 0.0));
         ++s.fine_shots;
         unshot = backend.unshot_magnitude_lm();
-        if (progress && s.shots % 16 == 0 &&
-            !progress("texels", s.shots, total > 0 ? unshot / total : 0.0)) {
+        if (progress && !progress("texels", s.shots, total > 0 ? unshot / total : 0.0)) {
             stopped = true;
             break;
         }

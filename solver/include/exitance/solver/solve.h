@@ -215,8 +215,9 @@ struct SolveOptions {
     RefineOptions refine;
 };
 
-/// Called now and then during shooting: the stage ("texels": shots that land on every texel;
-/// "coarse": shots onto the coarse nodes), shots so far, unshot / emitted. Return false to stop.
+/// Called after every shot: the stage ("direct": a luminaire's; "texels": shots that land on
+/// every texel; "coarse": shots onto the coarse nodes), shots so far, unshot / emitted. Return
+/// false to stop: each band then ends at its next call, and the solution is incomplete.
 using Progress = std::function<bool(const char* stage, long long shots, double unshot_fraction)>;
 
 /// Runs every band the plan asks for through one shooting loop: the visible band (luminaires
