@@ -27,13 +27,13 @@ std::vector<std::array<glm::dvec3, 3>> triangle_parts(int wanted);
 /// 2 x 2 rule and the centre value agree to `tolerance` (F itself is at most 1).
 struct CellRule {
     int depth = 5;
-    double tolerance = 1e-4;
+    double tolerance = 1e-5;
 };
 
 /// Mean form factor from the cell corner + [0,1] du + [0,1] dv (normal n) to triangle `s`:
 /// a 2 x 2 Gauss rule, and beside the shooter (closer than sqrt(A) plus the cell's diagonal,
 /// where F varies steeply, log-singular along a shared edge) adaptive subdivision until the
-/// rule and the centre value agree to 1e-4. What a receiving cell gets is the integral of F
+/// rule and the centre value agree to 1e-5. What a receiving cell gets is the integral of F
 /// over its area: the centre value alone shows as energy appearing or vanishing in a closed
 /// room (measured on a 4 x 4 x 3 m box at 0.1 m texels, 0.5 m patches, over every patch as
 /// shooter: mean |closure error| per shot 4.4e-3 at the centroid, 3.7e-6 so).

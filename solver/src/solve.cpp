@@ -653,8 +653,12 @@ Solution solve(const scene::Case& c, const mesh::SceneMesh& input,
         const auto thermal = [&](const mesh::SceneMesh& mm) {
             return make_thermal_band(c, mm, reference);
         };
+        // The thermal band never refines: what it reports, each surface's net heat, is an
+        // integral that the patch size hardly moves. cases/radiant_panel under the texel
+        // transport refined from 2 226 to 9 284 patches and moved no surface's net heat by
+        // more than 0.02 W of the panel's 435 W, for 2.7 times the shots.
         BandOutcome heat = shoot_band(thermal, m, receivers, {}, backend, options, bo, two_level,
-                                      refine_left, escape_fraction, progress, s);
+                                      /*refine_mesh=*/false, escape_fraction, progress, s);
         ThermalSolution& th = s.thermal;
         th.on = true;
         th.overshoot = heat.overshoot;

@@ -3,7 +3,8 @@
 // EULUMDAT), random grids and sensors. Every run must be finite, its energy ledger must close
 // (balance_error <= 1e-6 on cpu, 1e-4 on gl), and gl's all-surface mean irradiance must be
 // within 2 % of cpu's. EXITANCE_SOAK_SCENES=N runs N scenes instead of CI's 50, and
-// EXITANCE_SOAK_DIR=D keeps a copy of each (to rerun one with `exitance solve`); the worst
+// EXITANCE_SOAK_FIRST=S starts at seed S, EXITANCE_SOAK_DIR=D keeps a copy of each scene (to
+// rerun one with `exitance solve`); the worst
 // figures are printed (docs/ACCURACY.md, "Soak").
 
 #include <algorithm>
@@ -112,9 +113,10 @@ std::string random_scene(unsigned seed, const testing::TempDir& dir) {
                              office + (kind == 1 ? "downlight.ies" : "linear.ldt"));
         }
     }
-    s += fmt::format("[[grid]]\nname = \"floor\"\nover = \"room/floor\"\nheight_m = {:.3f}\n"
-                     "border_m = {:.3f}\n",
-                     uniform(0.0, 0.9), uniform(0.0, 0.4));
+    s += fmt::format(
+        "[[grid]]\nname = \"floor\"\nover = \"room/floor\"\nheight_m = {:.3f}\n"
+        "border_m = {:.3f}\n",
+        uniform(0.0, 0.9), uniform(0.0, 0.4));
     const int sensors = pick(0, 4);
     for (int k = 0; k < sensors; ++k) {
         const double th = uniform(0.0, kPi), ph = uniform(0.0, 2.0 * kPi);
@@ -162,7 +164,9 @@ Outcome solve(const std::string& path, const std::string& backend) {
 TEST(Soak, RandomScenesStayFiniteCloseTheirLedgerAndAgreeAcrossBackends) {
     const char* env = std::getenv("EXITANCE_SOAK_SCENES");
     const int scenes = env != nullptr ? std::max(1, std::atoi(env)) : 50;
-    const char* keep = std::getenv("EXITANCE_SOAK_DIR");  // a copy of each scene there
+    const char* keep = std::getenv("EXITANCE_SOAK_DIR");    // a copy of each scene there
+    const char* from = std::getenv("EXITANCE_SOAK_FIRST");  // the first seed (1000)
+    const unsigned first = from != nullptr ? static_cast<unsigned>(std::atoi(from)) : 1000u;
     bool gl = true;
     try {
         app::find_backend("gl")->describe();
@@ -173,12 +177,14 @@ TEST(Soak, RandomScenesStayFiniteCloseTheirLedgerAndAgreeAcrossBackends) {
     double worst_cpu = 0.0, worst_gl = 0.0, worst_gap = 0.0;
     unsigned worst_gap_seed = 0;
     for (int k = 0; k < scenes; ++k) {
-        const auto seed = static_cast<unsigned>(1000 + k);
-        const std::string path = dir.write(fmt::format("soak{}.toml", seed), random_scene(seed, dir));
+        const auto seed = static_cast<unsigned>(first + k);
+        const std::string path =
+            dir.write(fmt::format("soak{}.toml", seed), random_scene(seed, dir));
         if (keep != nullptr) {
             for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
                 if (e.path().filename().string().rfind(fmt::format("soak{}", seed), 0) == 0) {
-                    std::filesystem::copy_file(e.path(), std::filesystem::path(keep) / e.path().filename(),
+                    std::filesystem::copy_file(e.path(),
+                                               std::filesystem::path(keep) / e.path().filename(),
                                                std::filesystem::copy_options::overwrite_existing);
                 }
             }
