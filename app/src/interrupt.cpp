@@ -44,8 +44,9 @@ void throw_if_interrupted(const std::string& during, const std::string& kept) {
     const int sig = interrupt_signal();
     if (sig == 0) return;
     throw Interrupted(sig, fmt::format("interrupted by {} {}; {}",
-                                       sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM"
-                                                                                 : "a signal",
+                                       sig == SIGINT    ? "SIGINT"
+                                       : sig == SIGTERM ? "SIGTERM"
+                                                        : "a signal",
                                        during, kept));
 }
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <utility>
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
@@ -36,11 +36,18 @@ Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch) {
                                                        static_cast<long long>(m.patches.size()))));
     const EmbreeScene scene(m.occluders);
     const double offset = 1e-7 * std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
-    // Counts are integers, so the sum does not depend on how the patches were split.
-    const long long escaped = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, m.patches.size(), 64), 0LL,
-        [&](const tbb::blocked_range<std::size_t>& range, long long count) {
+    // Counts are integers, so the sums do not depend on how the patches were split. A patch
+    // none of whose rays meets a front (or a two-sided surface) can receive nothing from the
+    // scene: the floor under a box, which sees only the box's backs, or the box's bottom
+    // lying on the floor, whose rays start just below the floor's plane. It says nothing
+    // about whether light can leave, so it is not counted.
+    using Counts = std::pair<long long, long long>;  // rays cast, rays escaped
+    const Counts counts = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, m.patches.size(), 64), Counts{0, 0},
+        [&](const tbb::blocked_range<std::size_t>& range, Counts total) {
             for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                long long count = 0;
+                bool sees = false;
                 const mesh::Patch& p = m.patches[i];
                 const glm::dvec3 n = p.normal;
                 const glm::dvec3 helper =
@@ -62,14 +69,24 @@ Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch) {
                     const mesh::Region& r_hit = m.regions[static_cast<std::size_t>(
                         m.occluders.region[static_cast<std::size_t>(tri)])];
                     const bool two_sided = m.faces[static_cast<std::size_t>(r_hit.face)].two_sided;
-                    if (!two_sided && glm::dot(d, r_hit.normal) > 0.0) ++count;
+                    if (!two_sided && glm::dot(d, r_hit.normal) > 0.0) {
+                        ++count;
+                    } else {
+                        sees = true;
+                    }
+                }
+                if (sees) {
+                    total.first += per_patch;
+                    total.second += count;
                 }
             }
-            return count;
+            return total;
         },
-        std::plus<>());
-    e.rays = static_cast<long long>(per_patch) * static_cast<long long>(m.patches.size());
-    e.escaped = escaped;
+        [](Counts a, Counts b) {
+            return Counts{a.first + b.first, a.second + b.second};
+        });
+    e.rays = counts.first;
+    e.escaped = counts.second;
     return e;
 }
 

@@ -253,8 +253,11 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux) {
             raw.add(im.dH[static_cast<std::size_t>(node)] *
                     L.weight[static_cast<std::size_t>(node)]);
         }
+        // Quadrature misses a few per cent at most; a shot that lands far from whole (a patch
+        // that sees little of the scene) is left as it is rather than blown up.
         const double shot = shot_flux.value();
-        if (raw.value() != 0.0 && shot / raw.value() > 0.0) {
+        const double landed = shot != 0.0 ? raw.value() / shot : 0.0;
+        if (landed > 0.5 && landed < 2.0) {
             const double scale = shot / raw.value();
             for (const std::int32_t node : touched) im.dH[static_cast<std::size_t>(node)] *= scale;
             closure_lm_ += std::abs(shot - raw.value());

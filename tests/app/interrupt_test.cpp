@@ -72,8 +72,8 @@ bool running(const std::string& needle) {
         if (name.find_first_not_of("0123456789") != std::string::npos) continue;
         std::string cmd = read(e.path() / "cmdline");
         for (char& c : cmd) c = c == '\0' ? ' ' : c;
-        if (cmd.find(needle) != std::string::npos && read(e.path() / "stat").find(") Z") ==
-                                                         std::string::npos) {
+        if (cmd.find(needle) != std::string::npos &&
+            read(e.path() / "stat").find(") Z") == std::string::npos) {
             return true;
         }
     }
@@ -135,9 +135,9 @@ TEST_F(Interrupt, BatchResumeAfterKillNineCompletesTheUnfinishedCasesAndNothingE
     }
     std::ofstream(cases / "b.toml") << b;
     const fs::path out = dir_ / "out";
-    const std::vector<std::string> args = {"batch", cases.string(), "--backend", "cpu",
-                                           "--jobs", "1", "--set", "solver.converge=1e-4",
-                                           "--out", out.string()};
+    const std::vector<std::string> args = {
+        "batch", cases.string(),         "--backend", "cpu",       "--jobs", "1",
+        "--set", "solver.converge=1e-4", "--out",     out.string()};
     const pid_t batch = start(args, dir_ / "batch.log");
     // Wait until a is complete and b is under way.
     const auto t0 = Clock::now();
@@ -197,8 +197,8 @@ TEST_F(Interrupt, AFullDiskExitsOneWithThePathAndTheReasonAndLeavesNothing) {
     // A 64 kB file limit: patches.csv cannot be written (EFBIG, as a full disk gives ENOSPC).
     const fs::path out = dir_ / "out";
     EXPECT_EQ(solve(out, 64 * 1024), 1) << read(dir_ / "log");
-    EXPECT_EQ(first_line(dir_ / "log"),
-              "exitance: error: cannot write " + (out / "patches.csv").string() + ": File too large");
+    EXPECT_EQ(first_line(dir_ / "log"), "exitance: error: cannot write " +
+                                            (out / "patches.csv").string() + ": File too large");
     EXPECT_FALSE(fs::exists(out)) << "the folder it made stays";
 
     // Into a folder holding an earlier complete report: that report's summary.json (the mark
@@ -215,8 +215,7 @@ TEST_F(Interrupt, AFullDiskExitsOneWithThePathAndTheReasonAndLeavesNothing) {
     std::ofstream(dir_ / "file") << "x";
     EXPECT_EQ(solve(dir_ / "file" / "out", 0), 1);
     EXPECT_EQ(first_line(dir_ / "log"), "exitance: error: cannot make the output folder " +
-                                            (dir_ / "file" / "out").string() +
-                                            ": Not a directory");
+                                            (dir_ / "file" / "out").string() + ": Not a directory");
 
     // A real full disk where this machine lets us mount one: a 64 kB tmpfs.
     const fs::path mnt = dir_ / "tmpfs";

@@ -119,14 +119,14 @@ TEST_F(ReportHtml, TheOfficeReportLoadsInChromiumWithItsImagesAndFigures) {
     EXPECT_NE(page.dom.find(
                   fmt::format("<td>{:.2g}</td>", summary["energy"]["balance_error"].get<double>())),
               std::string::npos);
-    // Escaped light is never negative: where the shots' elements count more than was shot,
-    // that is the discretisation's (the office at quality normal: -7.8 lm of 18 029), and
-    // the page shows it.
+    // The office is closed (the probe leaves out the floor under its cabinet, which sees only
+    // the cabinet's backs): nothing escapes, and what the shots' elements miss is the
+    // discretisation's (at draft +21 lm of 18 029), shown on the page.
     const double escaped = summary["energy"]["escaped_lm"].get<double>();
     const double d = summary["energy"]["discretisation_lm"].get<double>();
-    EXPECT_GE(escaped, 0.0);
-    EXPECT_LE(d, 0.0);
-    EXPECT_TRUE(escaped == 0.0 || d == 0.0) << escaped << " " << d;
+    EXPECT_EQ(escaped, 0.0);
+    EXPECT_NE(d, 0.0);
+    EXPECT_LT(std::abs(d), 2e-3 * summary["energy"]["emitted_lm"].get<double>());
     EXPECT_NE(page.dom.find(fmt::format("<td>{:.6g} lm</td>", d)), std::string::npos);
     // Self-contained: nothing is fetched from anywhere.
     const std::string html = read(out / "report.html");

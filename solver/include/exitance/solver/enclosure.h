@@ -8,7 +8,7 @@
 namespace exitance::solver {
 
 struct Enclosure {
-    long long rays = 0;     ///< cosine-distributed rays cast from every patch
+    long long rays = 0;     ///< cosine-distributed rays cast from every patch that sees the scene
     long long escaped = 0;  ///< those that hit nothing, or the back of a one-sided surface
     [[nodiscard]] double escape_fraction() const {
         return rays > 0 ? double(escaped) / double(rays) : 1.0;
@@ -26,7 +26,9 @@ struct Enclosure {
 /// centroid of every patch into its front hemisphere, with Embree against the occluders; fewer
 /// where that would pass Enclosure::kRayBudget in all (a model of 80 000 facets casts 12 each).
 /// Radiation that strikes the back of a one-sided surface leaves the model as surely as
-/// radiation that hits nothing: both escape.
+/// radiation that hits nothing: both escape. A patch none of whose rays meets a front or a
+/// two-sided surface (the floor under a box, the box's bottom on the floor) is left out: it
+/// can receive nothing from the scene.
 Enclosure probe_enclosure(const mesh::SceneMesh& m, int rays_per_patch = 64);
 
 }  // namespace exitance::solver
