@@ -165,17 +165,6 @@ BENCHMARK(BM_Daylight)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
-/// The icosphere of 20 * 4^level triangles (tests/support/icosphere.h) as OBJ text.
-std::string icosphere_obj(int level) {
-    const testing::Icosphere sphere = testing::icosphere(level);
-    std::string out;
-    for (const auto& p : sphere.vertices) out += fmt::format("v {} {} {}\n", p[0], p[1], p[2]);
-    for (const auto& [a, b, c] : sphere.faces) {
-        out += fmt::format("f {} {} {}\n", a + 1, b + 1, c + 1);
-    }
-    return out;
-}
-
 /// Meshing a 4 x 4 x 3 m box room around a sphere of 20 * 4^level triangles, each its own
 /// planar region: load, mesh (regions, patches, texels, the conforming pass) and plan, at
 /// quality normal. Issue 22's meshing-time figure: levels 5 to 8 are 20 k to 1.3 M triangles.
@@ -185,21 +174,8 @@ void BM_Meshing(benchmark::State& state) {
     const fs::path tmp =
         fs::temp_directory_path() / ("exitance_bench_meshing_" + std::to_string(level));
     fs::create_directories(tmp);
-    std::ofstream(tmp / "sphere.obj") << icosphere_obj(level);
-    std::ofstream(tmp / "case.toml") << R"(name = "meshing"
-[[material]]
-name = "m"
-reflectance = 0.5
-[[surface]]
-name = "room"
-box = { min = [0, 0, 0], max = [4, 4, 3] }
-material = "m"
-[[surface]]
-name = "ball"
-mesh = "sphere.obj"
-transform = { scale = 0.5, translate = [2, 2, 1] }
-material = "m"
-)";
+    std::ofstream(tmp / "sphere.obj") << testing::icosphere_obj(level);
+    std::ofstream(tmp / "case.toml") << testing::sphere_room_case("sphere.obj", false);
     double regions = 0, mesh_s = 0;
     for (auto _ : state) {
         const app::Prepared p = app::prepare(tmp / "case.toml", app::RunOptions{});
@@ -226,29 +202,9 @@ void BM_CurvedRoom(benchmark::State& state) {
     const fs::path tmp =
         fs::temp_directory_path() / ("exitance_bench_curved_" + std::to_string(level + 1));
     fs::create_directories(tmp);
-    std::string text = R"(name = "curved-room"
-[[material]]
-name = "m"
-reflectance = 0.5
-[[surface]]
-name = "room"
-box = { min = [0, 0, 0], max = [4, 4, 3] }
-material = "m"
-[[luminaire]]
-name = "lamp"
-position = [2, 2, 2.8]
-flux_lm = 10000
-)";
-    if (level >= 0) {
-        std::ofstream(tmp / "sphere.obj") << icosphere_obj(level);
-        text += R"([[surface]]
-name = "ball"
-mesh = "sphere.obj"
-transform = { scale = 0.5, translate = [2, 2, 1] }
-material = "m"
-)";
-    }
-    std::ofstream(tmp / "case.toml") << text;
+    if (level >= 0) std::ofstream(tmp / "sphere.obj") << testing::icosphere_obj(level);
+    std::ofstream(tmp / "case.toml")
+        << testing::sphere_room_case(level >= 0 ? "sphere.obj" : "", true);
     double mesh_s = 0, solve_s = 0, shots = 0, shooters = 0;
     for (auto _ : state) {
         app::Prepared p = app::prepare(tmp / "case.toml", app::RunOptions{});

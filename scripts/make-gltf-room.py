@@ -5,6 +5,7 @@ walls facing in; a table (top and four legs) and a cabinet, each a closed box fa
 globe of 1 280 facets on the cabinet.
 Materials: carpet, paint, oak, laminate. Usage: scripts/make-gltf-room.py"""
 import base64
+import importlib.util
 import json
 import os
 import struct
@@ -27,34 +28,13 @@ def box(x0, y0, z0, x1, y1, z1, inward=False):
 
 
 def icosphere(level, centre, radius):
-    """Triangles of an icosahedron split `level` times onto a sphere, counter-clockwise seen
-    from outside."""
-    t = (1.0 + 5.0 ** 0.5) / 2.0
-    verts = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
-             (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
-    faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
-             (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
-             (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-
-    def unit(v):
-        n = sum(c * c for c in v) ** 0.5
-        return tuple(c / n for c in v)
-
-    verts = [unit(v) for v in verts]
-    for _ in range(level):
-        cache, nxt = {}, []
-
-        def mid(a, b):
-            key = (min(a, b), max(a, b))
-            if key not in cache:
-                cache[key] = len(verts)
-                verts.append(unit(tuple((verts[a][k] + verts[b][k]) / 2 for k in range(3))))
-            return cache[key]
-
-        for a, b, c in faces:
-            ab, bc, ca = mid(a, b), mid(b, c), mid(c, a)
-            nxt += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
-        faces = nxt
+    """make-spheres.py's unit icosphere, split `level` times, moved to `centre` and scaled
+    to `radius`: triangles counter-clockwise seen from outside."""
+    spec = importlib.util.spec_from_file_location(
+        "make_spheres", os.path.join(os.path.dirname(os.path.abspath(__file__)), "make-spheres.py"))
+    spheres = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(spheres)
+    verts, faces = spheres.icosphere(level)
     return [[tuple(centre[k] + radius * verts[i][k] for k in range(3)) for i in f] for f in faces]
 
 

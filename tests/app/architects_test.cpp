@@ -38,16 +38,12 @@ std::string box_room_gltf() {
     return testing::gltf(box_room_meshes(), 0.01);
 }
 
-using Architects = testing::PerBackend;
-
-TEST_P(Architects, AYUpGltfRoomSolvesTheRightWayUp) {
-    const testing::TempDir dir;
-    dir.write("room.gltf", box_room_gltf());
-    // Inside the room, z up: x 0..4, y -3..0, z 0..2.5 ((x, y, z) -> (x, -z, y)).
-    const std::string text = std::string(R"(name = "gltf-room"
-[solver]
-backend = ")") + GetParam() + R"("
-[[material]]
+/// A case around room.gltf on `backend`: carpet and paint of reflectance 0.5, one 10 000 lm
+/// lamp at `lamp`, `extra` (a table or two) before the surfaces.
+std::string gltf_room_case(const std::string& backend, const std::string& extra,
+                           const std::string& lamp) {
+    return "name = \"gltf-room\"\n[solver]\nbackend = \"" + backend + "\"\n" + extra +
+           R"([[material]]
 name = "carpet"
 reflectance = 0.5
 [[material]]
@@ -59,9 +55,17 @@ mesh = "room.gltf"
 material = "paint"
 [[luminaire]]
 name = "lamp"
-position = [1.3, -1.1, 1.7]
-flux_lm = 10000
-)";
+position = )" +
+           lamp + "\nflux_lm = 10000\n";
+}
+
+using Architects = testing::PerBackend;
+
+TEST_P(Architects, AYUpGltfRoomSolvesTheRightWayUp) {
+    const testing::TempDir dir;
+    dir.write("room.gltf", box_room_gltf());
+    // Inside the room, z up: x 0..4, y -3..0, z 0..2.5 ((x, y, z) -> (x, -z, y)).
+    const std::string text = gltf_room_case(GetParam(), "", "[1.3, -1.1, 1.7]");
     app::RunOptions o;
     app::Prepared p = app::prepare(dir.write("case.toml", text), o);
     report::RunInfo info;
@@ -129,28 +133,11 @@ TEST_P(Architects, ACurvedObjectOfEightyThousandTrianglesShootsAndReceivesAsGrou
     const double h = 2.3, shadow = h * 0.5 / 1.2;
     const double in = 0.8 * shadow, out = 1.2 * shadow;
     const auto text = [&](bool interreflection) {
-        return std::string(R"(name = "curved-room"
-[solver]
-backend = ")") +
-               GetParam() + R"("
-[effects]
-interreflection = ")" +
-               (interreflection ? "auto" : "off") + R"("
-[[material]]
-name = "carpet"
-reflectance = 0.5
-[[material]]
-name = "paint"
-reflectance = 0.5
-[[surface]]
-name = "room"
-mesh = "room.gltf"
-material = "paint"
-[[luminaire]]
-name = "lamp"
-position = [2, -1.5, 2.3]
-flux_lm = 10000
-[[sensor]]
+        return gltf_room_case(GetParam(),
+                              std::string("[effects]\ninterreflection = \"") +
+                                  (interreflection ? "auto" : "off") + "\"\n",
+                              "[2, -1.5, 2.3]") +
+               R"([[sensor]]
 name = "under"
 position = [2, -1.5, 0]
 [[sensor]]
@@ -194,32 +181,10 @@ position = [)" +
 /// A 4 x 4 x 3 m box room around the 5 120-facet icosphere, radius 0.5 m, centred at
 /// (2, 2, 1), as OBJ; `ball_extra` adds keys to the ball's surface.
 app::Prepared sphere_room(const testing::TempDir& dir, const std::string& ball_extra) {
-    const testing::Icosphere ball = testing::icosphere(4);
-    std::string obj;
-    for (const auto& v : ball.vertices) obj += fmt::format("v {} {} {}\n", v[0], v[1], v[2]);
-    for (const auto& f : ball.faces)
-        obj += fmt::format("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
-    dir.write("ball.obj", obj);
-    return app::prepare(dir.write("case.toml", R"(name = "groups"
-[[material]]
-name = "m"
-reflectance = 0.5
-[[surface]]
-name = "room"
-box = { min = [0, 0, 0], max = [4, 4, 3] }
-material = "m"
-[[surface]]
-name = "ball"
-mesh = "ball.obj"
-transform = { scale = 0.5, translate = [2, 2, 1] }
-material = "m"
-)" + ball_extra + R"(
-[[luminaire]]
-name = "lamp"
-position = [2, 2, 2.8]
-flux_lm = 10000
-)"),
-                        app::RunOptions{});
+    dir.write("ball.obj", testing::icosphere_obj(4));
+    return app::prepare(
+        dir.write("case.toml", testing::sphere_room_case("ball.obj", true, ball_extra)),
+        app::RunOptions{});
 }
 
 /// The sphere's centre is a corner of the half-metre cubes, so each octant of it lies in one

@@ -7,8 +7,11 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 namespace exitance::testing {
 
@@ -49,6 +52,41 @@ inline Icosphere icosphere(int level) {
         }
         s.faces.swap(next);
     }
+    return s;
+}
+
+/// The icosphere as OBJ text.
+inline std::string icosphere_obj(int level) {
+    const Icosphere sphere = icosphere(level);
+    std::string out;
+    for (const auto& p : sphere.vertices) out += fmt::format("v {} {} {}\n", p[0], p[1], p[2]);
+    for (const auto& f : sphere.faces) {
+        out += fmt::format("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1);
+    }
+    return out;
+}
+
+/// The case of the curved-group tests and benchmarks: a 4 x 4 x 3 m room of reflectance 0.5,
+/// with the sphere of OBJ file `sphere` (empty: none) scaled to radius 0.5 m at (2, 2, 1),
+/// and with a 10 000 lm lamp at (2, 2, 2.8) where `lamp`; `ball_keys` go into the sphere's
+/// surface.
+inline std::string sphere_room_case(const std::string& sphere, bool lamp,
+                                    const std::string& ball_keys = "") {
+    std::string s = R"(name = "sphere-room"
+[[material]]
+name = "m"
+reflectance = 0.5
+[[surface]]
+name = "room"
+box = { min = [0, 0, 0], max = [4, 4, 3] }
+material = "m"
+)";
+    if (!sphere.empty()) {
+        s += "[[surface]]\nname = \"ball\"\nmesh = \"" + sphere +
+             "\"\ntransform = { scale = 0.5, translate = [2, 2, 1] }\nmaterial = \"m\"\n" +
+             ball_keys;
+    }
+    if (lamp) s += "[[luminaire]]\nname = \"lamp\"\nposition = [2, 2, 2.8]\nflux_lm = 10000\n";
     return s;
 }
 
