@@ -125,6 +125,7 @@ layout(binding = 6) uniform usamplerBuffer u_texels;    // one texel per Texel
 layout(binding = 7) uniform usamplerBuffer u_charts;    // four texels per Chart
 layout(binding = 8) uniform usamplerBuffer u_seen;      // 1 per region the projection drew
 layout(binding = 9) uniform usamplerBuffer u_exchange;  // region-pair bits
+layout(binding = 11) uniform samplerBuffer u_planes;    // per region: unit normal, n . origin
 
 Texel load_texel(uint k) {
     uvec4 a = texelFetch(u_texels, int(k));

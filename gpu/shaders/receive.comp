@@ -114,7 +114,18 @@ float visibility(vec3 pos, vec3 n, int region, float radius) {
     float cos_r = abs(dot(dn, n));
     float bias = (2.0 * pixel * dist / max(cos_r, 0.05) + 1e-4) * u_inv_diameter;
     bool own = region >= 0 && id == uint(region) + 1u;
-    bool by_depth = dist * u_inv_diameter <= stored + bias;
+    // The depth bias allows for the element's own slope across a pixel, so it also lets
+    // through an element a few cm behind another surface (the floor behind a cabinet's side).
+    // Such an element is hidden: it lies behind the plane of the surface the pixel shows, seen
+    // from the eye, and that surface's point in the pixel lies in front of the element's own
+    // plane (so it can stand between them; beside a convex edge it lies behind, and depth
+    // decides as before). Texels only: grid points and sensors are judged by depth.
+    vec4 pl = region >= 0 && id != 0u && !own ? texelFetch(u_planes, int(id - 1u)) : vec4(0.0);
+    float eye_side = dot(pl.xyz, u_eye) - pl.w, element_side = dot(pl.xyz, pos) - pl.w;
+    vec3 shown = u_eye + dn * (stored / u_inv_diameter);
+    bool occluded = eye_side * element_side < 0.0 && abs(element_side) * u_inv_diameter > 1e-5 &&
+                    dot(shown - pos, n) * u_inv_diameter > 1e-5;
+    bool by_depth = !occluded && dist * u_inv_diameter <= stored + bias;
     // A region the projection drew no pixel of is hidden, unless it is too small to be sure of
     // a pixel (under two pixels across from here): then depth alone decides.
     bool tiny = radius < 2.0 * pixel * dist;

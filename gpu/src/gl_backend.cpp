@@ -373,6 +373,7 @@ void GlBackend::bind_common() {
     glBindTextureUnit(8, seen_tbo_.get());
     glBindTextureUnit(9, exchange_tbo_.get());
     glBindTextureUnit(10, flux_tbo_.get());
+    glBindTextureUnit(11, planes_tbo_.get());
 }
 
 void GlBackend::reduce() {

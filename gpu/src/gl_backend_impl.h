@@ -162,7 +162,8 @@ private:
     // Per scene (upload()); the buffer textures, views of the buffers, follow them:
     GlBuffer charts_buf_, flux_buf_, virtual_H_buf_, virtuals_buf_, seen_buf_, result_buf_, vbo_,
         ids_vbo_, table_buf_, exchange_buf_;
-    GlTexture charts_tbo_, seen_tbo_, exchange_tbo_, flux_tbo_;
+    GlTexture charts_tbo_, seen_tbo_, exchange_tbo_, flux_tbo_, planes_tbo_;
+    GlBuffer planes_buf_;
     GlTexture atlas_tex_;
     std::array<GlTexture, 2> item_, depth_;
     std::array<GlFramebuffer, 2> fbo_;

@@ -138,6 +138,16 @@ void GlBackend::upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r
     charts_tbo_ = buffer_texture(charts_buf_, GL_RGBA32UI, 4 * charts.size());
     flux_tbo_ = buffer_texture(flux_buf_, GL_R32F, std::max<std::size_t>(texels_, 1));
     seen_tbo_ = buffer_texture(seen_buf_, GL_R32UI, regions_ + 1);
+    // Each region's plane (unit normal, n . origin), for visibility to tell a texel behind
+    // the surface an item-buffer pixel shows from one beside it (receive.comp, visibility).
+    std::vector<float> planes(4 * std::max<std::size_t>(regions_, 1), 0.0f);
+    for (std::size_t r = 0; r < regions_; ++r) {
+        const mesh::Region& reg = m.regions[r];
+        for (int k = 0; k < 3; ++k) planes[4 * r + std::size_t(k)] = float(reg.normal[k]);
+        planes[4 * r + 3] = float(glm::dot(reg.normal, reg.origin));
+    }
+    planes_buf_ = buffer(planes.data(), planes.size() * sizeof(float));
+    planes_tbo_ = buffer_texture(planes_buf_, GL_RGBA32F, std::max<std::size_t>(regions_, 1));
     exchange_tbo_ =
         buffer_texture(exchange_buf_, GL_R32UI, std::max<std::size_t>(exchange_->bits().size(), 1));
     result_buf_ = buffer(nullptr, sizeof(GpuResult));
