@@ -209,6 +209,9 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride, double 
         }
         L.slot_base[r + 1] = L.slot_base[r] + std::int64_t(L.columns[r]) * L.rows[r];
     }
+    // Each group's frame, for the quadrant of each of its texels.
+    std::vector<std::pair<dvec3, dvec3>> group_frame;
+    for (const dvec3& n : L.group_normal) group_frame.push_back(plane_frame(n));
     struct Entry {
         std::int64_t slot;
         std::int32_t texel;
@@ -222,7 +225,7 @@ CoarseLattice build_coarse_lattice(const mesh::SceneMesh& m, int stride, double 
         if (L.region_group[r] >= 0) {
             // Its group part's node, in a slot after every region's lattice.
             const auto g = static_cast<std::size_t>(L.region_group[r]);
-            const auto [u, v] = plane_frame(L.group_normal[g]);
+            const auto& [u, v] = group_frame[g];
             const dvec3 d = m.texels.position[t] - L.group_centroid[g];
             const int q = (glm::dot(d, u) > 0.0 ? 1 : 0) + (glm::dot(d, v) > 0.0 ? 2 : 0);
             entries.push_back({L.slot_base[nr] + std::int64_t(g) * CoarseLattice::kGroupParts + q,

@@ -19,7 +19,9 @@ namespace {
 using glm::dvec3;
 
 /// One of 24 sectors of direction: the dominant axis and its sign, then the signs of the two
-/// other components. Two unit vectors of one sector are at most about 55 degrees apart.
+/// other components. Two unit vectors of one sector are at most 60 degrees apart (the sector
+/// of +z, +x, +y has corners (0, 0, 1), (1, 0, 1) / sqrt 2, (0, 1, 1) / sqrt 2 and
+/// (1, 1, 1) / sqrt 3; the middle two are 60 degrees apart).
 int normal_sector(const dvec3& n) {
     const dvec3 a = glm::abs(n);
     const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;

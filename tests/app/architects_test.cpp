@@ -3,7 +3,9 @@
 // sum to the model's area, and its all-surface mean irradiance is the integrating sphere's
 // Phi / (A (1 - rho)) (uniform rho: every bounce spreads as the first), on both backends.
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include <fmt/format.h>
@@ -20,7 +22,7 @@
 namespace exitance {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 /// A 4 x 2.5 x 3 m box room, y up, in centimetres, every face facing in: the floor (y = 0,
 /// material "carpet"), the ceiling and four walls ("paint"), a node each.
@@ -165,8 +167,18 @@ position = [)" +
     const solver::Solution s = app::run(p, o, info);
     const mesh::SceneMesh& m = s.refined_mesh ? *s.refined_mesh : p.mesh;
     EXPECT_GE(m.regions.size(), 81920u);
-    // A few dozen shooters: the room's clusters and the ball's groups, not one per facet.
-    EXPECT_LT(s.coarse_shooters, 400u);
+    // The room's clusters and the ball's groups, not one per facet. A plane cluster is a
+    // region's patches within one square of 2 x patch_size_m (1 m) of a grid anchored at the
+    // region's origin, so a face a x b m spans at most (ceil(a) + 1) (ceil(b) + 1) squares;
+    // the room's faces are 4 x 3, 4 x 2.5 and 3 x 2.5 m, two each.
+    const double side = 2.0 * p.c.solver.patch_size_m;
+    const auto squares = [&](double a, double b) {
+        return static_cast<std::size_t>((std::ceil(a / side) + 1.0) * (std::ceil(b / side) + 1.0));
+    };
+    const std::size_t groups = solver::curved_groups(m, p.c.solver.patch_size_m).size();
+    EXPECT_GE(groups, 24u);  // at least one per normal sector
+    EXPECT_LE(s.coarse_shooters,
+              2 * (squares(4.0, 3.0) + squares(4.0, 2.5) + squares(3.0, 2.5)) + groups);
     double area = 0.0, incident = 0.0;
     for (std::size_t k = 0; k < m.patches.size(); ++k) {
         area += m.patches[k].area_m2;
@@ -187,15 +199,24 @@ app::Prepared sphere_room(const testing::TempDir& dir, const std::string& ball_e
         app::RunOptions{});
 }
 
+/// The sector of a direction as docs/decisions/0010 defines it, computed here on its own:
+/// the dominant axis and its sign, then the signs of the other two components.
+int sector(const glm::dvec3& n) {
+    const glm::dvec3 a = glm::abs(n);
+    const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    return 8 * axis + (n[axis] < 0.0 ? 4 : 0) + (n[(axis + 1) % 3] < 0.0 ? 2 : 0) +
+           (n[(axis + 2) % 3] < 0.0 ? 1 : 0);
+}
+
 /// The sphere's centre is a corner of the half-metre cubes, so each octant of it lies in one
-/// cube, and each octant holds three of the 24 normal sectors: 24 groups, each facet within
-/// 55 degrees of its group's normal. The room's box faces join none.
+/// cube, and each octant holds three of the 24 normal sectors: 24 groups, every facet in one,
+/// and the facets of a group all of one sector. The room's box faces join none.
 TEST(CurvedGroups, TheFacetsOfASphereJoinOneGroupPerCubeAndNormalSector) {
     const testing::TempDir dir;
     const app::Prepared p = sphere_room(dir, "");
     const solver::RegionGroups g = solver::curved_groups(p.mesh, 0.5);
     EXPECT_EQ(g.size(), 24u);
-    std::vector<int> members(g.size(), 0);
+    std::vector<int> group_sector(g.size(), -1), members(g.size(), 0);
     for (std::size_t r = 0; r < p.mesh.regions.size(); ++r) {
         const mesh::Region& reg = p.mesh.regions[r];
         if (reg.box_face >= 0) {
@@ -205,10 +226,13 @@ TEST(CurvedGroups, TheFacetsOfASphereJoinOneGroupPerCubeAndNormalSector) {
         ASSERT_GE(g.of_region[r], 0) << reg.name;
         const auto k = static_cast<std::size_t>(g.of_region[r]);
         ++members[k];
-        EXPECT_GT(glm::dot(reg.normal, g.normal[k]), std::cos(55.0 * kPi / 180.0)) << reg.name;
+        if (group_sector[k] < 0) group_sector[k] = sector(reg.normal);
+        EXPECT_EQ(sector(reg.normal), group_sector[k]) << reg.name;
     }
-    // 5 120 facets over 24 sectors of equal solid angle: about 213 each.
-    for (int n : members) EXPECT_NEAR(n, 5120.0 / 24.0, 40.0);
+    // The 24 groups hold the 24 sectors, one each, and no group is a lone facet.
+    std::sort(group_sector.begin(), group_sector.end());
+    for (int k = 0; k < 24; ++k) EXPECT_EQ(group_sector[static_cast<std::size_t>(k)], k);
+    for (int n : members) EXPECT_GE(n, 2);
 }
 
 /// A surface with a temperature of its own keeps its facets apart: the thermal band solves

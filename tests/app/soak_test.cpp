@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -25,7 +26,7 @@
 namespace exitance {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 /// A solid box [-sx, sx] x [-sy, sy] x [0, h] as OBJ, its faces counter-clockwise seen from
 /// outside.

@@ -2,6 +2,7 @@
 // holes, two-sided surfaces, mesh files, grids and the texel-count guard.
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -27,6 +28,18 @@ scene::Surface box(const std::string& name, const dvec3& max) {
 
 scene::Case one_material() {
     return testing::grey_case(0.5);
+}
+
+/// One material and one surface `name` read from the mesh file `path`.
+scene::Case mesh_case(const std::string& name, const std::filesystem::path& path) {
+    scene::Case c = one_material();
+    scene::Surface s;
+    s.name = name;
+    s.kind = scene::ShapeKind::mesh;
+    s.mesh_path = path;
+    s.material = 0;
+    c.surfaces.push_back(s);
+    return c;
 }
 
 /// A box room with a grid "wp" 0.8 m over its floor (spacing: the EN 12464-1 rule when
@@ -126,13 +139,7 @@ TEST(SceneMesh, ObjGroupsBecomePlanarRegionsWithTheirOwnNames) {
                                        "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
                                        "g sides\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"
                                        "g top\nf 5 6 7\nf 5 7 8\n";
-    scene::Case c = one_material();
-    scene::Surface s;
-    s.name = "cab";
-    s.kind = scene::ShapeKind::mesh;
-    s.mesh_path = dir / "cube.obj";
-    s.material = 0;
-    c.surfaces.push_back(s);
+    const scene::Case c = mesh_case("cab", dir / "cube.obj");
     const SceneMesh m = build_scene_mesh(c, settings(0.1, 0.5));
     std::filesystem::remove_all(dir);
     ASSERT_EQ(m.regions.size(), 5u);
@@ -177,17 +184,11 @@ TEST(SceneMesh, ANearlyFlatExportedWallIsOneRegionAndFacetsStayApart) {
             obj << "f " << a << " " << b << " " << c << "\nf " << a << " " << c << " " << d << "\n";
         }
     }
-    const double t = std::tan(1.0 * 3.14159265358979 / 180.0);
+    const double t = std::tan(std::numbers::pi / 180.0);
     obj << "v 3 0 0\nv 4 0 0\nv 4 1 0\nv 3 1 0\nv 5 0 " << t << "\nv 5 1 " << t << "\n"
         << "g column\nf 46 47 48 49\nf 47 50 51 48\n";
     obj.close();
-    scene::Case c = one_material();
-    scene::Surface s;
-    s.name = "model";
-    s.kind = scene::ShapeKind::mesh;
-    s.mesh_path = dir / "wall.obj";
-    s.material = 0;
-    c.surfaces.push_back(s);
+    const scene::Case c = mesh_case("model", dir / "wall.obj");
     const SceneMesh m = build_scene_mesh(c, settings(0.05, 0.5));
     std::filesystem::remove_all(dir);
     int wall = 0, column = 0;

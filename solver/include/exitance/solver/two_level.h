@@ -76,7 +76,7 @@ struct CoarseLattice {
 /// (a column's or a chair's facets): regions smaller than a quarter of size_m^2, with no
 /// boundary condition of their own, that share a vertex, lie on one side of one surface, in
 /// one cube of side size_m and within one of 24 sectors of normal direction (at most about
-/// 55 degrees apart). Groups of one region are not formed. Visibility still comes from the
+/// 60 degrees apart). Groups of one region are not formed. Visibility still comes from the
 /// real triangles (docs/decisions/0010-curved-groups.md).
 struct RegionGroups {
     std::vector<std::int32_t> of_region;  ///< per region its group, or -1
