@@ -42,6 +42,8 @@ constexpr double kGaussReach = 4.0;
 /// Beyond this many times a shooter group's radius, the group's four moment points
 /// (CoarseTransport::Impl::far_rule) stand for its patches.
 constexpr double kFarGroup = 4.0;
+/// ... and for a grid point or sensor (receive_exactly), what users read.
+constexpr double kFarGroupReceiver = 8.0;
 /// The cell rule beside a shooter at the coarse level: what a node misjudges there is spread
 /// over its hat's (2 stride - 1)^2 texels, so 2e-3 and 4 x 4 sub-cells suffice.
 constexpr CellRule kCoarseCellRule{2, 2e-3};
@@ -513,8 +515,8 @@ struct CoarseTransport::Impl {
         double sum = 0.0;
         for (int g = 0; g < 4; ++g) {
             const dvec3 e = q - c.target[g];
-            const bool beyond =
-                glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g];
+            const bool beyond = glm::dot(e, e) > kFarGroupReceiver * kFarGroupReceiver *
+                                                     c.group_radius[g] * c.group_radius[g];
             if (src.far[g] && beyond) {
                 double k = 0.0;
                 for (const dvec3& y : src.point[g]) k += response_kernel(q, kind, n, y, ns);
@@ -635,7 +637,8 @@ struct CoarseTransport::Impl {
         std::vector<double> group;
         for (int g = 0; g < 4; ++g) {
             const dvec3 e = q - c.target[g];
-            if (glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
+            if (glm::dot(e, e) >
+                kFarGroupReceiver * kFarGroupReceiver * c.group_radius[g] * c.group_radius[g]) {
                 continue;
             }
             if (near.f.empty()) near.f.assign(static_cast<std::size_t>(c.count), 0.0);
