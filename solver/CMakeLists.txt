@@ -8,6 +8,7 @@ add_library(exitance_solver
   src/cpu_backend.cpp
   src/shot_rays.cpp
   src/shot_fates.cpp
+  src/virtual_shots.cpp
   src/coarse_lattice.cpp
   src/region_groups.cpp
   src/two_level.cpp

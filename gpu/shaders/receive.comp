@@ -1,7 +1,8 @@
-// The receiving pass: one invocation per texel (or per virtual receiver when VIRTUAL is
-// defined), each the only writer of its element: visibility from the item buffer, the form
-// factor (the same kernels and near/far rule as the CPU reference), accumulation into the
-// irradiance and unshot textures. No atomics, so results are deterministic.
+// The receiving pass: one invocation per texel, each the only writer of its element:
+// visibility from the item buffer, the form factor (the same kernels and near/far rule as the
+// CPU reference), accumulation into the irradiance and unshot textures. No atomics, so
+// results are deterministic. Grid points and sensors are not here: the host casts rays for
+// them (solver::VirtualShots).
 //
 // POINT_SHOT is defined for the program a point source shoots with, undefined for patch
 // shots: each kind compiles only its own branch (on llvmpipe both sides of every if run,
@@ -18,19 +19,11 @@ const bool kPoint = true;
 const bool kPoint = false;
 #endif
 
-struct Virtual {
-    vec4 position;
-    vec4 normal;
-};
-
 layout(std430, binding = 2) writeonly buffer Flux { float flux[]; };
-layout(std430, binding = 4) buffer VirtualH { float virtual_H[]; };
-layout(std430, binding = 6) readonly buffer Virtuals { Virtual virtuals[]; };
 layout(std430, binding = 9) readonly buffer Table { float table[]; };  // nC, nG, C, gamma, cd
 #ifdef GIVEN_SHOT
-// A given shot (the sun, traced on the host): each texel's and virtual receiver's irradiance.
+// A given shot (the sun, traced on the host): each texel's irradiance.
 layout(std430, binding = 10) readonly buffer GivenTexel { float given_texel[]; };
-layout(std430, binding = 11) readonly buffer GivenVirtual { float given_virtual[]; };
 #endif
 layout(binding = 0, rg32f) uniform image2D u_atlas;  // irradiance H, unshot exitance
 layout(binding = 2) uniform usampler2D u_item0;
@@ -95,7 +88,7 @@ float intensity_toward(vec3 dir) {
     return u_scale * mix(mix(table[a], table[a + 1u], u), mix(table[b], table[b + 1u], u), t);
 }
 
-// 1 when the element at pos (normal n, region; region < 0 for virtual receivers) sees the eye.
+// 1 when the texel at pos (normal n, in region `region`) sees the eye.
 float visibility(vec3 pos, vec3 n, int region, float radius) {
     vec3 d = pos - u_eye;
     float dist = length(d);
@@ -113,14 +106,14 @@ float visibility(vec3 pos, vec3 n, int region, float radius) {
     float pixel = 4.0 / (float(u_res) * (1.0 + dot(xy, xy)));
     float cos_r = abs(dot(dn, n));
     float bias = (2.0 * pixel * dist / max(cos_r, 0.05) + 1e-4) * u_inv_diameter;
-    bool own = region >= 0 && id == uint(region) + 1u;
+    bool own = id == uint(region) + 1u;
     // The depth bias allows for the element's own slope across a pixel, so it also lets
     // through an element a few cm behind another surface (the floor behind a cabinet's side).
     // Such an element is hidden: it lies behind the plane of the surface the pixel shows, seen
     // from the eye, and that surface's point in the pixel lies in front of the element's own
     // plane (so it can stand between them; beside a convex edge it lies behind, and depth
-    // decides as before). Texels only: grid points and sensors are judged by depth.
-    vec4 pl = region >= 0 && id != 0u && !own ? texelFetch(u_planes, int(id - 1u)) : vec4(0.0);
+    // decides as before).
+    vec4 pl = id != 0u && !own ? texelFetch(u_planes, int(id - 1u)) : vec4(0.0);
     float eye_side = dot(pl.xyz, u_eye) - pl.w, element_side = dot(pl.xyz, pos) - pl.w;
     vec3 shown = u_eye + dn * (stored / u_inv_diameter);
     bool occluded = eye_side * element_side < 0.0 && abs(element_side) * u_inv_diameter > 1e-5 &&
@@ -129,7 +122,7 @@ float visibility(vec3 pos, vec3 n, int region, float radius) {
     // A region the projection drew no pixel of is hidden, unless it is too small to be sure of
     // a pixel (under two pixels across from here): then depth alone decides.
     bool tiny = radius < 2.0 * pixel * dist;
-    bool marked = region < 0 || tiny || texelFetch(u_seen, region).x != 0u;
+    bool marked = tiny || texelFetch(u_seen, region).x != 0u;
     return (u_shadows == 0 || (marked && (own || by_depth))) ? 1.0 : 0.0;
 }
 
@@ -214,7 +207,6 @@ float opening_irradiance(vec3 r, vec3 n, float fineness, float most) {
 }
 #endif
 
-#ifndef VIRTUAL
 #ifndef POINT_SHOT
 // Mean form factor from the shooter over a texel. Far from the shooter (beyond 8 patch sizes
 // plus 8 cell diagonals) F is smooth across a texel and its centre value is within about
@@ -343,84 +335,3 @@ void main() {
     uint g = element_index();
     if (g < u_count) receive(u_first + g);
 }
-#else
-// The weight of light from the unit direction d at a receiver of kind 0 (a plane, normal n),
-// 1 (a vertical cylinder) or 2 (a semicylinder facing n): solver::receiver_response's twin.
-float response(int kind, vec3 n, vec3 d) {
-    float planar = max(0.0, dot(n, d));
-    float side = sqrt(max(0.0, 1.0 - d.z * d.z));
-    return kind == 0 ? planar : (side + (kind == 2 ? dot(n, d) : 0.0)) / PI;
-}
-
-
-#ifndef POINT_SHOT
-// Irradiance at r per unit exitance of the shooter for a cylinder or semicylinder: the 6-point
-// degree-4 rule on k^2 sub-triangles, solver::receiver_form_factor_quadrature's twin.
-float quadrature_form_factor(vec3 r, int kind, vec3 n) {
-    const vec2 kA = vec2(0.445948490915965, 0.223381589678011);
-    const vec2 kB = vec2(0.091576213509771, 0.109951743655322);
-    vec2 bary[6] = vec2[6](vec2(kA.x, kA.x), vec2(1.0 - 2.0 * kA.x, kA.x), vec2(kA.x, 1.0 - 2.0 * kA.x),
-                           vec2(kB.x, kB.x), vec2(1.0 - 2.0 * kB.x, kB.x), vec2(kB.x, 1.0 - 2.0 * kB.x));
-    vec3 e1 = u_p1 - u_p0, e2 = u_p2 - u_p0;
-    float edge = sqrt(max(max(dot(e1, e1), dot(e2, e2)), dot(e2 - e1, e2 - e1)));
-    float dist = length(u_centroid - r);
-    int k = int(clamp(ceil(2.0 * edge / max(dist, 1e-6 * edge)), 1.0, 16.0));
-    float h = 1.0 / float(k);
-    float sum = 0.0;
-    for (int i = 0; i < k; ++i) {
-        for (int j = 0; i + j < k; ++j) {
-            for (int half_ = 0; half_ < 2; ++half_) {
-                if (half_ == 1 && i + j >= k - 1) break;
-                float sign = half_ == 0 ? 1.0 : -1.0;
-                vec2 o = vec2(float(i + half_), float(j + half_));
-                for (int q = 0; q < 6; ++q) {
-                    vec2 uv = (o + sign * bary[q]) * h;
-                    vec3 e = u_p0 + uv.x * e1 + uv.y * e2 - r;
-                    float d2 = dot(e, e);
-                    vec3 d = e * inversesqrt(d2);
-                    float cos_s = max(0.0, -dot(u_n, d));
-#ifdef GLAZING_SHOT
-                    cos_s *= PI * intensity_toward(-d);  // an opening: its exitance that way
-#endif
-                    sum += (q < 3 ? kA.y : kB.y) * response(kind, n, d) * cos_s / d2;
-                }
-            }
-        }
-    }
-    return u_area * h * h * sum / PI;
-}
-#endif
-
-void main() {
-    uint k = element_index();
-    if (k >= u_count) return;
-    vec3 pos = virtuals[k].position.xyz;
-    vec3 n = virtuals[k].normal.xyz;
-    int kind = int(virtuals[k].normal.w);
-#ifdef GIVEN_SHOT
-    virtual_H[k] += given_virtual[k];
-    return;
-#endif
-#ifndef POINT_SHOT
-    float front = dot(pos - u_centroid, u_n) > 0.0 ? 1.0 : 0.0;
-    float f = kind == 0 ? form_factor(pos, n, u_p0, u_p1, u_p2, u_centroid, u_n, u_area, u_near_factor)
-                        : quadrature_form_factor(pos, kind, n);
-    vec3 toward = normalize(u_centroid - pos);
-#ifdef GLAZING_SHOT
-    float irradiance = front * (kind == 0 ? opening_irradiance(pos, n, 2.0, 16.0) : f);
-#else
-    float irradiance = front * u_dB * f;
-#endif
-#else
-    vec3 d = u_eye - pos;
-    float d2 = dot(d, d);
-    vec3 toward = d * inversesqrt(d2);
-    float irradiance = virtuals[k].position.w * intensity_toward(-toward) * response(kind, n, toward) / d2;
-#endif
-    // Virtual receivers neither occlude nor appear in the item buffer: depth decides. A
-    // cylinder has no plane of its own: it is judged in the plane facing the shooter.
-    vec3 plane = kind == 0 ? n : toward;
-    float dH = irradiance != 0.0 ? irradiance * visibility(pos + 1e-5 * plane, plane, -1, 0.0) : 0.0;
-    virtual_H[k] += dH;
-}
-#endif

@@ -1,6 +1,7 @@
 /// The OpenGL 4.5 backend. Per shot: one stereographic projection of the scene from the
-/// shooter into an item buffer (region ids + radial depth), one compute pass over texels and
-/// one over virtual receivers, a per-patch sum and a one-group reduction; 32 bytes come back.
+/// shooter into an item buffer (region ids + radial depth), one compute pass over texels, a
+/// per-patch sum and a one-group reduction; 32 bytes come back. The grid points and sensors
+/// take the shot on the host meanwhile (solver::VirtualShots: Embree rays, double).
 /// Float on the GPU, every tally summed in double on the host. The upload is gl_upload.cpp.
 
 #include <algorithm>
@@ -52,9 +53,7 @@ void frame(const vec3& n, vec3& t, vec3& b) {
 
 }  // namespace
 
-template <class SetVirtual>
-void GlBackend::run_receivers(GLuint clipping, GLuint front, GLuint virtual_program,
-                              SetVirtual&& set_virtual) {
+void GlBackend::run_receivers(GLuint clipping, GLuint front) {
     bind_common();
     for (const TexelRun& r : runs_) {
         const GLuint p = r.front ? front : clipping;
@@ -62,13 +61,6 @@ void GlBackend::run_receivers(GLuint clipping, GLuint front, GLuint virtual_prog
         glUniform1ui(glGetUniformLocation(p, "u_first"), static_cast<GLuint>(r.first));
         glUniform1ui(glGetUniformLocation(p, "u_count"), static_cast<GLuint>(r.end - r.first));
         dispatch(r.end - r.first);
-    }
-    if (virtuals_ > 0) {
-        glUseProgram(virtual_program);
-        set_virtual(virtual_program);
-        glUniform1ui(glGetUniformLocation(virtual_program, "u_count"),
-                     static_cast<GLuint>(virtuals_));
-        dispatch(virtuals_);
     }
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT |
                     GL_TEXTURE_FETCH_BARRIER_BIT);  // patch_sums reads the flux as a texture
@@ -90,14 +82,12 @@ solver::ShotTally GlBackend::shoot_point(const solver::PointSource& src) {
     }
     mark(1);
     upload_table(src);
-    const auto set = [&](GLuint q) {
-        set_shooter_uniforms(q, eye, t, b, n, nullptr, 0.0f);
-        set_source_uniforms(q, src);
-    };
     glUseProgram(receive_point_.get());
-    set(receive_point_.get());
+    set_shooter_uniforms(receive_point_.get(), eye, t, b, n, nullptr, 0.0f);
+    set_source_uniforms(receive_point_.get(), src);
     runs_.assign(1, {0, texels_, false, false});
-    run_receivers(receive_point_.get(), receive_point_.get(), virtual_point_.get(), set);
+    run_receivers(receive_point_.get(), receive_point_.get());
+    virtuals_->point(src);
     mark(2);
     return finish_shot(src.flux_lm);
 }
@@ -134,15 +124,15 @@ solver::ShotTally GlBackend::shoot_patch(PatchId patch, double overshoot_lm) {
         glUniform1f(glGetUniformLocation(p, "u_residual"), float(-overshoot_lm / s.area_m2));
     }
     set_receiving_runs(s, patch.value());
-    run_receivers(receive_patch_.get(), receive_front_.get(), virtual_patch_.get(),
-                  [&](GLuint q) { set_shooter_uniforms(q, eye, t, b, n, &s, dB); });
+    run_receivers(receive_patch_.get(), receive_front_.get());
+    virtuals_->patch(s, phi / s.shape_area_m2);
     mark(2);
     return finish_shot(phi);
 }
 
 solver::ShotTally GlBackend::shoot_glazing(const mesh::Patch& s, const solver::PointSource& through,
                                            double flux_lm) {
-    build_shot_programs(receive_glazing_, virtual_glazing_, "GLAZING_SHOT", "opening shot");
+    build_shot_program(receive_glazing_, "GLAZING_SHOT", "opening shot");
     const vec3 n(s.normal);
     vec3 t, b;
     frame(n, t, b);
@@ -151,36 +141,32 @@ solver::ShotTally GlBackend::shoot_glazing(const mesh::Patch& s, const solver::P
     if (opt_.shadows) project(0, eye, t, b, n);
     mark(1);
     upload_table(through);
-    const GLuint p = receive_glazing_.get(), v = virtual_glazing_.get();
-    const auto set = [&](GLuint q) {
-        set_shooter_uniforms(q, eye, t, b, n, &s, 0.0f);
-        set_source_uniforms(q, through);
-    };
+    const GLuint p = receive_glazing_.get();
     glUseProgram(p);
-    set(p);
+    set_shooter_uniforms(p, eye, t, b, n, &s, 0.0f);
+    set_source_uniforms(p, through);
     // The opening's own unshot (none: it reflects nothing) stays as it is.
     glUniform1ui(glGetUniformLocation(p, "u_shooter_first"), 0u);
     glUniform1ui(glGetUniformLocation(p, "u_shooter_count"), 0u);
     glUniform1f(glGetUniformLocation(p, "u_residual"), 0.0f);
     set_receiving_runs(s, -1);
-    run_receivers(p, p, v, set);
+    run_receivers(p, p);
+    virtuals_->glazing(s, through);
     mark(2);
     return finish_shot(flux_lm);
 }
 
 solver::ShotTally GlBackend::shoot_given(const std::vector<double>& texel_E,
                                          const std::vector<double>& virtual_E, double shot_lm) {
-    build_shot_programs(receive_given_, virtual_given_, "GIVEN_SHOT", "given shot");
+    build_shot_program(receive_given_, "GIVEN_SHOT", "given shot");
     begin_shot();
     mark(1);
     const std::vector<float> texels(texel_E.begin(), texel_E.end());
-    const std::vector<float> virtuals(virtual_E.begin(), virtual_E.end());
     const GlBuffer t = buffer(texels.data(), texels.size() * sizeof(float));
-    const GlBuffer v = buffer(virtuals.data(), virtuals.size() * sizeof(float));
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 10, t.get());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, v.get());
     runs_.assign(1, {0, texels_, false, false});
-    run_receivers(receive_given_.get(), receive_given_.get(), virtual_given_.get(), [](GLuint) {});
+    run_receivers(receive_given_.get(), receive_given_.get());
+    virtuals_->given(virtual_E);
     mark(2);
     return finish_shot(shot_lm);
 }
@@ -200,10 +186,7 @@ void GlBackend::read_irradiance(std::vector<double>& texel_H, std::vector<double
                       static_cast<GLsizei>(h.size() * sizeof(float)), h.data());
     texel_H.resize(texels_);
     for (std::size_t t = 0; t < texels_; ++t) texel_H[t] = double(h[atlas_index(t)]);
-    std::vector<float> v(std::max<std::size_t>(virtuals_, 1));
-    glGetNamedBufferSubData(virtual_H_buf_.get(), 0,
-                            static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data());
-    virtual_H.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(virtuals_));
+    virtual_H = virtuals_->irradiance();
     check_gl("read_irradiance");
 }
 
@@ -254,31 +237,23 @@ void GlBackend::build_programs() {
                      compile(GL_TESS_EVALUATION_SHADER, "project.tese", "", shaders::project_tese),
                      compile(GL_FRAGMENT_SHADER, "project.frag", "", shaders::project_frag)});
     // One program per kind of shooter and of receiver (receive.comp says why).
-    const std::string tables = "#define TABLES 1\n", point = "#define POINT_SHOT 1\n",
-                      virtuals = "#define VIRTUAL 1\n";
+    const std::string tables = "#define TABLES 1\n", point = "#define POINT_SHOT 1\n";
     receive_patch_ = compute_program("receive.comp (patch shot)", shaders::receive_comp, tables);
     receive_front_ =
         compute_program("receive.comp (patch shot, shooter in front)", shaders::receive_comp,
                         tables + "#define SHOOTER_IN_FRONT 1\n");
     receive_point_ =
         compute_program("receive.comp (point shot)", shaders::receive_comp, tables + point);
-    virtual_patch_ = compute_program("receive.comp (virtual, patch shot)", shaders::receive_comp,
-                                     tables + virtuals);
-    virtual_point_ = compute_program("receive.comp (virtual, point shot)", shaders::receive_comp,
-                                     tables + virtuals + point);
     patch_sums_ = compute_program("patch_sums.comp", shaders::patch_sums_comp, tables);
     reduce_ = compute_program("reduce.comp", shaders::reduce_comp);
     for (GlQuery& q : queries_) q = gen_query();
 }
 
-void GlBackend::build_shot_programs(GlProgram& texels, GlProgram& virtuals, const char* define,
-                                    const char* what) {
+void GlBackend::build_shot_program(GlProgram& texels, const char* define, const char* what) {
     if (texels) return;
     const std::string defines = fmt::format("#define TABLES 1\n#define {} 1\n", define);
     texels =
         compute_program(fmt::format("receive.comp ({})", what), shaders::receive_comp, defines);
-    virtuals = compute_program(fmt::format("receive.comp (virtual, {})", what),
-                               shaders::receive_comp, defines + "#define VIRTUAL 1\n");
 }
 
 void GlBackend::begin_shot() {
@@ -358,8 +333,6 @@ void GlBackend::set_shooter_uniforms(GLuint p, const vec3& eye, const vec3& t, c
 void GlBackend::bind_common() {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, flux_buf_.get());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, ranges_buf_.get());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, virtual_H_buf_.get());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, virtuals_buf_.get());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, sums_buf_.get());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, result_buf_.get());
     if (table_buf_) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, table_buf_.get());

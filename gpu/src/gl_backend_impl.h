@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +17,7 @@
 
 #include "exitance/gpu/gl_backend.h"
 #include "exitance/solver/exchange.h"
+#include "exitance/solver/virtual_shots.h"
 #include "gl_objects.h"
 #include "texel_runs.h"
 
@@ -98,10 +100,9 @@ private:
     // gl_backend.cpp: the shots.
 
     void build_programs();
-    /// The receiving programs of a shot kind used only by some cases (`define`, e.g.
-    /// GLAZING_SHOT), for texels and for virtual receivers, built the first time it shoots.
-    void build_shot_programs(GlProgram& texels, GlProgram& virtuals, const char* define,
-                             const char* what);
+    /// The receiving program of a shot kind used only by some cases (`define`, e.g.
+    /// GLAZING_SHOT), built the first time it shoots.
+    void build_shot_program(GlProgram& texels, const char* define, const char* what);
     /// The texels a shot from `shooter` can reach, as at most kRuns runs of consecutive texels
     /// in runs_. A patch is reached when it is the shooter (its unshot is cleared), or when
     /// its region can exchange with the shooter's, a texel centroid of it lies in front of the
@@ -121,10 +122,8 @@ private:
                               const glm::vec3& b, const glm::vec3& n, const mesh::Patch* s,
                               float dB);
     /// Runs the texel programs (their uniforms set) over the texels of runs_, one dispatch per
-    /// run (`front` for the runs marked so), then the virtual receivers.
-    template <class SetVirtual>
-    void run_receivers(GLuint clipping, GLuint front, GLuint virtual_program,
-                       SetVirtual&& set_virtual);
+    /// run (`front` for the runs marked so).
+    void run_receivers(GLuint clipping, GLuint front);
     /// What the receiving and summing passes read and write (the projection binds its own).
     void bind_common();
     /// Per-patch sums and the reduction; reads the 32-byte result back.
@@ -140,7 +139,9 @@ private:
     std::string device_;
     const mesh::SceneMesh* m_ = nullptr;
     solver::BackendOptions opt_;
-    std::size_t texels_ = 0, virtuals_ = 0, patches_ = 0, regions_ = 0;
+    std::size_t texels_ = 0, patches_ = 0, regions_ = 0;
+    /// The grid points and sensors, on the host: rays see a shadow's edge at a point exactly.
+    std::optional<solver::VirtualShots> virtuals_;
     double diameter_ = 1.0;
     double plane_tolerance_ = 0.0;  ///< upload()
     int atlas_w_ = 1, atlas_h_ = 1;
@@ -154,14 +155,13 @@ private:
 
     // The GL objects, freed with the backend (its owner keeps the context current till then).
     // Built once:
-    GlProgram project_, receive_patch_, receive_front_, receive_point_, virtual_patch_,
-        virtual_point_, patch_sums_, reduce_;
+    GlProgram project_, receive_patch_, receive_front_, receive_point_, patch_sums_, reduce_;
     // Built at the first shot of their kind (openings, given irradiance; daylight only):
-    GlProgram receive_glazing_, virtual_glazing_, receive_given_, virtual_given_;
+    GlProgram receive_glazing_, receive_given_;
     std::array<GlQuery, 3> queries_;
     // Per scene (upload()); the buffer textures, views of the buffers, follow them:
-    GlBuffer charts_buf_, flux_buf_, virtual_H_buf_, virtuals_buf_, seen_buf_, result_buf_, vbo_,
-        ids_vbo_, table_buf_, exchange_buf_;
+    GlBuffer charts_buf_, flux_buf_, seen_buf_, result_buf_, vbo_, ids_vbo_, table_buf_,
+        exchange_buf_;
     GlTexture charts_tbo_, seen_tbo_, exchange_tbo_, flux_tbo_, planes_tbo_;
     GlBuffer planes_buf_;
     GlTexture atlas_tex_;

@@ -73,7 +73,7 @@ void GlBackend::upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r
     m_ = &m;
     opt_ = options;
     texels_ = m.texels.size();
-    virtuals_ = receivers.size();
+    virtuals_.emplace(m, receivers, options);
     diameter_ = std::max(1e-9, glm::length(m.bounds_max - m.bounds_min));
     // Where a shooter lies against a receiving plane is decided on the host in double and
     // used by the receiving pass in float: only a margin far beyond float rounding of the
@@ -111,22 +111,9 @@ void GlBackend::upload(const mesh::SceneMesh& m, const mesh::VirtualReceivers& r
         charts[static_cast<std::size_t>(r.chart)].rho = float(band.rho[t]);
         unshot[atlas_index(t)] = float(band.emission[t]);
     }
-    std::vector<float> virtuals(8 * std::max<std::size_t>(virtuals_, 1), 0.0f);
-    for (std::size_t k = 0; k < virtuals_; ++k) {
-        for (int q = 0; q < 3; ++q) {
-            virtuals[8 * k + q] = float(receivers.position[k][q]);
-            virtuals[8 * k + 4 + q] = float(receivers.normal[k][q]);
-        }
-        // w: whether the luminaires' direct light counts, and the receiver's kind.
-        virtuals[8 * k + 3] = float(receivers.direct[k]);
-        virtuals[8 * k + 7] = float(solver::receiver_kind(receivers.quantity[k]));
-    }
     // Each assignment frees the previous scene's object.
     charts_buf_ = buffer(charts.data(), charts.size() * sizeof(GpuChart));
     flux_buf_ = buffer(nullptr, std::max<std::size_t>(texels_, 1) * sizeof(float));
-    virtual_H_buf_ = buffer(nullptr, std::max<std::size_t>(virtuals_, 1) * sizeof(float));
-    zero_buffer(virtual_H_buf_);
-    virtuals_buf_ = buffer(virtuals.data(), virtuals.size() * sizeof(float));
     regions_ = m.regions.size();
     seen_buf_ = buffer(nullptr, (regions_ + 1) * sizeof(std::uint32_t));
     exchange_ = solver::ExchangeTable::share(m, opt_.pair_culling, opt_.exchange);

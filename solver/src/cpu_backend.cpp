@@ -23,6 +23,7 @@
 #include "exitance/solver/form_factor.h"
 #include "exitance/solver/receiver.h"
 #include "exitance/solver/solve.h"
+#include "exitance/solver/virtual_shots.h"
 #include "occluder_scene.h"
 #include "shot_rays.h"
 #include "exitance/base/stopwatch.h"
@@ -72,14 +73,10 @@ public:
 
     void upload(const mesh::SceneMesh& mesh, const mesh::VirtualReceivers& receivers,
                 const Band& band, const BackendOptions& options) override {
-        recv_ = receivers;
-        kind_.resize(recv_.size());
-        for (std::size_t k = 0; k < recv_.size(); ++k) kind_[k] = receiver_kind(recv_.quantity[k]);
         opt_ = options;
         H_.assign(mesh.texels.size(), 0.0);
         unshot_B_ = band.emission;
-        vH_.assign(recv_.size(), 0.0);
-        vF_.assign(recv_.size(), 0.0);
+        virtuals_.emplace(mesh, receivers, options);
         diameter_ = std::max(1e-9, glm::length(mesh.bounds_max - mesh.bounds_min));
         offset_ = ray_offset(mesh);
         set_patches(mesh, band);
@@ -128,19 +125,11 @@ public:
                 }
             });
         });
-        tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
-            const dvec3 d = src.position - recv_.position[k];
-            const double d2 = glm::dot(d, d);
-            const double len = std::sqrt(d2);
-            const double weight =
-                recv_.direct[k] * receiver_response(kind_[k], recv_.normal[k], dvec3(d / len));
-            vF_[k] = (photometric ? src.intensity_cd(-d / len) : intensity) * weight / d2;
-        });
         times_.form_factor += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
         rays_->aim_at_point(src.position);
-        aim_ = src.position;
         ShotTally tally = accumulate(Visibility::point);
+        virtuals_->point(src);
         tally.shot_lm = src.flux_lm;
         times_.projection += seconds_since(t0);
         return tally;
@@ -169,25 +158,18 @@ public:
         patch_unshot_[patch.index()] = -overshoot_lm;
         const double nf = opt_.near_factor;
         ShotTally tally = shoot_from(
-            s, [&](std::size_t t, const dvec3&) { return dB * texel_form_factor(t, s, nf); },
-            [&](std::size_t k) {
-                return dB * receiver_form_factor(recv_.position[k], kind_[k], recv_.normal[k], s.p,
-                                                 s.centroid, s.normal, s.shape_area_m2, nf);
-            });
+            s, [&](std::size_t t, const dvec3&) { return dB * texel_form_factor(t, s, nf); });
+        virtuals_->patch(s, dB);
         tally.shot_lm = phi;
         return tally;
     }
 
     ShotTally shoot_glazing(const mesh::Patch& s, const PointSource& through,
                             double flux_lm) override {
-        const double nf = opt_.near_factor;
         const auto luminance = [&](const dvec3& d) { return through.intensity_cd(d); };
         ShotTally tally = shoot_from(
-            s, [&](std::size_t t, const dvec3& r) { return opening_texel(t, r, s, luminance); },
-            [&](std::size_t k) {
-                return opening_irradiance(recv_.position[k], kind_[k], recv_.normal[k], s.p,
-                                          s.centroid, s.normal, s.shape_area_m2, nf, luminance);
-            });
+            s, [&](std::size_t t, const dvec3& r) { return opening_texel(t, r, s, luminance); });
+        virtuals_->glazing(s, through);
         tally.shot_lm = flux_lm;
         return tally;
     }
@@ -195,8 +177,8 @@ public:
     ShotTally shoot_given(const std::vector<double>& texel_E, const std::vector<double>& virtual_E,
                           double shot_lm) override {
         F_ = texel_E;
-        vF_ = virtual_E;
         ShotTally tally = accumulate(Visibility::given);
+        virtuals_->given(virtual_E);
         tally.shot_lm = shot_lm;
         return tally;
     }
@@ -217,7 +199,7 @@ public:
 
     void read_irradiance(std::vector<double>& texel_H, std::vector<double>& virtual_H) override {
         texel_H = H_;
-        virtual_H = vH_;
+        virtual_H = virtuals_->irradiance();
     }
 
     [[nodiscard]] StageTimes times() const override { return times_; }
@@ -296,10 +278,10 @@ private:
         return sum;
     }
 
-    /// A shot from patch s onto every texel and virtual receiver in front of it: texel t at r
-    /// gets texel(t, r) and virtual receiver k irradiance(k), before visibility.
-    template <class Texel, class Irradiance>
-    ShotTally shoot_from(const mesh::Patch& s, Texel&& texel, Irradiance&& irradiance) {
+    /// A shot from patch s onto every texel in front of it: texel t at r gets texel(t, r),
+    /// before visibility.
+    template <class Texel>
+    ShotTally shoot_from(const mesh::Patch& s, Texel&& texel) {
         const mesh::SceneMesh& m = *m_;
         auto t0 = std::chrono::steady_clock::now();
         parallel_patches([&](std::size_t q) {
@@ -317,16 +299,10 @@ private:
                 F_[t] = front ? texel(t, r) : 0.0;
             });
         });
-        tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
-            const dvec3& r = recv_.position[k];
-            const bool front = glm::dot(r - s.centroid, s.normal) > offset_;
-            vF_[k] = front ? irradiance(k) : 0.0;
-        });
         times_.form_factor += seconds_since(t0);
 
         t0 = std::chrono::steady_clock::now();
         rays_->aim_at_patch(s);
-        aim_ = s.centroid;
         ShotTally tally = accumulate(Visibility::patch);
         times_.projection += seconds_since(t0);
         return tally;
@@ -436,11 +412,6 @@ private:
             reflected_[q] = reflected.value();
             patch_unshot_[q] += reflected.value();
         });
-        tbb::parallel_for(std::size_t(0), recv_.size(), [&](std::size_t k) {
-            if (vF_[k] == 0.0) return;
-            vH_[k] += given ? vF_[k]
-                            : vF_[k] * rays_->visibility(recv_.position[k], visibility_normal(k));
-        });
         CompensatedSum arrived, absorbed, reflected;
         for (std::size_t q = 0; q < arrived_.size(); ++q) {
             arrived.add(arrived_[q]);
@@ -463,21 +434,10 @@ private:
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     const mesh::SceneMesh* m_ = nullptr;
-    mesh::VirtualReceivers recv_;
-    std::vector<int> kind_;  ///< receiver_kind of each virtual receiver
-    dvec3 aim_{0.0};         ///< the current shot's source point or shooter centroid
-
-    /// The plane visibility is judged in for receiver k: its own, or for a cylinder or
-    /// semicylinder (no plane of its own) the plane facing the current shooter.
-    [[nodiscard]] dvec3 visibility_normal(std::size_t k) const {
-        if (kind_[k] == 0) return recv_.normal[k];
-        const dvec3 d = aim_ - recv_.position[k];
-        const double len = glm::length(d);
-        return len > 0.0 ? d / len : dvec3(0.0, 0.0, 1.0);
-    }
+    std::optional<VirtualShots> virtuals_;  ///< the grid points' and sensors' share of each shot
     Band band_;
     BackendOptions opt_;
-    std::vector<double> H_, unshot_B_, F_, vH_, vF_;
+    std::vector<double> H_, unshot_B_, F_;
     std::vector<double> patch_unshot_, arrived_, absorbed_, reflected_;
     std::vector<dvec3> texel_normal_;
     std::optional<ShotRays> rays_;  ///< this shot's shooter, as rays see it

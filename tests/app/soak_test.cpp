@@ -2,8 +2,7 @@
 // (issues 23 and 29). Boxes and rectangles of random size and pose, reflectances 0 to 0.95, one
 // to eight luminaires (isotropic, IES and EULUMDAT), random grids and sensors. Every run must
 // be finite; every sensor, on either backend, must lie within the larger of 3 x the
-// reference's 95 % half-width and kSoakBar (cpu) or kSoakBarGl (gl) of the reference (run to
-// a 0.5 % half-width);
+// reference's 95 % half-width and kSoakBar of the reference (run to a 0.5 % half-width);
 // balance_error, each ledger term found on its own, must stay within 1e-2; gl's all-surface
 // mean irradiance must be within 2 % of cpu's. EXITANCE_SOAK_SCENES=N runs N scenes instead of
 // CI's 50, EXITANCE_SOAK_FIRST=S starts at seed S, EXITANCE_SOAK_DIR=D keeps a copy of each
@@ -31,16 +30,13 @@ namespace exitance {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-/// How far a sensor may lie from the reference at quality normal. The bar the project aims
-/// for is 1 %; random furnished scenes at normal reach 2.4 % at worst on cpu over 50 scenes (a
-/// sensor 0.3 m from a small two-sided panel: the texel transport alone is 1.1 % off there,
-/// the coarse level adds 1 %; at high 0.5 %), docs/ACCURACY.md "Soak". Held at 3 % until that
-/// is cured.
+/// How far a sensor may lie from the reference at quality normal, on either backend (gl's
+/// grid points and sensors take every shot by the same rays as cpu's: solver::VirtualShots).
+/// The bar the project aims for is 1 %; over CI's 50 scenes 5 sensors lie beyond 1.5 % (3 x
+/// the reference's interval), all low, worst -2.5 % (seed 1018 s0, 2.43 lx of 2.49; seed 1014
+/// s2, 0.15 m from a wall of reflectance 0.68, -2.1 %, where texel transport reads -0.6 %): the
+/// coarse level's node values. docs/ACCURACY.md "Soak". Held at 3 % until that is cured.
 constexpr double kSoakBar = 0.03;
-/// gl decides whether a luminaire reaches a grid point or sensor from one item-buffer pixel:
-/// a sensor on a shadow's edge reads it all or nothing (seed 1022's s1: +7.7 % on gl, -0.1 %
-/// on cpu, as before issue 29). Held at 10 % until its points cast rays of their own.
-constexpr double kSoakBarGl = 0.10;
 
 /// A solid box [-sx, sx] x [-sy, sy] x [0, h] as OBJ, its faces counter-clockwise seen from
 /// outside.
@@ -250,7 +246,7 @@ TEST(Soak, RandomScenesStayFiniteAndMatchTheReferenceOnBothBackends) {
         const Outcome g = solve(path, "gl");
         EXPECT_TRUE(g.finite) << "seed " << seed;
         EXPECT_LE(g.balance, 1e-2) << "seed " << seed;
-        against_reference(g, "gl", kSoakBarGl);
+        against_reference(g, "gl", kSoakBar);
         const double gap = std::abs(g.mean - cpu.mean) / cpu.mean;
         EXPECT_LE(gap, 0.02) << "seed " << seed << ": gl " << g.mean << " lx, cpu " << cpu.mean;
         worst_gl = std::max(worst_gl, g.balance);
