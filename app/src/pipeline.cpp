@@ -84,7 +84,7 @@ Prepared prepare(const std::string& path, const RunOptions& options) {
     }
     t0 = std::chrono::steady_clock::now();
     p.mesh = mesh::build_scene_mesh(p.c, mesh_settings(p.c.solver));
-    p.grids = mesh::build_grids(p.c, p.mesh);
+    p.grids = mesh::build_grids(p.c, p.mesh, &p.mesh.warnings);
     p.timing.mesh = seconds_since(t0);
     p.plan = solver::plan_effects(p.c, p.mesh);
     return p;

@@ -6,7 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <limits>
+#include <optional>
+#include <utility>
+#include <string>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -14,23 +18,135 @@
 namespace exitance::mesh {
 namespace {
 
-/// Whether a point of the region's plane lies in one of its triangles (patches and occluders
-/// cover the region exactly, so the occluder triangles of the region answer it).
-bool inside_region(const SceneMesh& m, RegionId region, const glm::dvec3& p) {
-    const glm::dvec3 n = m.regions[region.index()].normal;
-    for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
-        if (m.occluders.region[t] != region.value()) continue;
-        const glm::dvec3 a(m.occluders.vertices[m.occluders.indices[3 * t]]);
-        const glm::dvec3 b(m.occluders.vertices[m.occluders.indices[3 * t + 1]]);
-        const glm::dvec3 c(m.occluders.vertices[m.occluders.indices[3 * t + 2]]);
-        const double eps = -1e-9;
-        if (glm::dot(glm::cross(b - a, p - a), n) >= eps &&
-            glm::dot(glm::cross(c - b, p - b), n) >= eps &&
-            glm::dot(glm::cross(a - c, p - c), n) >= eps) {
-            return true;
+/// Normals this close (cosine) face the same way: one orientation of a grid's faces.
+constexpr double kSameWay = 0.999;
+/// Directions a point's border disc is tested in (border_m from the merged outline).
+constexpr int kBorderDirections = 32;
+
+/// One plane of a grid's area: the front regions of its group that lie in that plane and face
+/// the grid, merged (a designer's floor is one floor, however many faces an exporter made of
+/// it). Their patches, which cover them exactly, in the plane's frame (origin, u, v).
+struct GridPlane {
+    glm::dvec3 origin{0.0}, u{1, 0, 0}, v{0, 1, 0}, normal{0, 0, 1};
+    double offset = 0.0;   ///< normal . x on the plane
+    double largest = 0.0;  ///< area of the region the frame came from
+    std::vector<std::array<glm::dvec2, 3>> tris;
+    std::vector<std::array<double, 4>> boxes;  ///< each triangle's s0, s1, t0, t1
+    double s0 = std::numeric_limits<double>::max(), s1 = -s0, t0 = s0, t1 = -s0;
+
+    [[nodiscard]] glm::dvec2 local(const glm::dvec3& p) const {
+        return {glm::dot(p - origin, u), glm::dot(p - origin, v)};
+    }
+    [[nodiscard]] bool inside(const glm::dvec2& q) const {
+        constexpr double eps = -1e-9;
+        for (std::size_t k = 0; k < tris.size(); ++k) {
+            const auto& b = boxes[k];
+            if (q.x < b[0] - 1e-9 || q.x > b[1] + 1e-9 || q.y < b[2] - 1e-9 || q.y > b[3] + 1e-9) {
+                continue;
+            }
+            const auto& t = tris[k];
+            const auto cross = [](const glm::dvec2& a, const glm::dvec2& c) {
+                return a.x * c.y - a.y * c.x;
+            };
+            if (cross(t[1] - t[0], q - t[0]) >= eps && cross(t[2] - t[1], q - t[1]) >= eps &&
+                cross(t[0] - t[2], q - t[2]) >= eps) {
+                return true;
+            }
+        }
+        return false;
+    }
+    /// Whether q and the disc of radius `border` around it (tested along kBorderDirections
+    /// rays, on its rim) lie in the merged area: q is at least `border` from its outline.
+    [[nodiscard]] bool clear_of_outline(const glm::dvec2& q, double border) const {
+        if (!inside(q)) return false;
+        if (border <= 0.0) return true;
+        for (int k = 0; k < kBorderDirections; ++k) {
+            const double a = 2.0 * 3.14159265358979323846 * k / kBorderDirections;
+            // Just inside the rim: a point exactly border_m from a straight edge is kept.
+            const double r = border * (1.0 - 1e-9);
+            if (!inside(q + r * glm::dvec2(std::cos(a), std::sin(a)))) return false;
+        }
+        return true;
+    }
+};
+
+/// The planes a grid is laid on: of `regions` (front sides), those facing `way`, grouped by
+/// plane.
+std::vector<GridPlane> grid_planes(const SceneMesh& m, const std::vector<RegionId>& regions,
+                                   const glm::dvec3& way) {
+    const double tol = 1e-6 * std::max(1.0, glm::length(m.bounds_max - m.bounds_min));
+    std::vector<GridPlane> planes;
+    for (const RegionId id : regions) {
+        const Region& r = m.regions[id.index()];
+        if (glm::dot(r.normal, way) < kSameWay) continue;
+        const double offset = glm::dot(r.normal, r.origin);
+        auto it = std::find_if(planes.begin(), planes.end(), [&](const GridPlane& p) {
+            return std::abs(p.offset - offset) <= tol;
+        });
+        if (it == planes.end()) {
+            planes.emplace_back();
+            it = planes.end() - 1;
+            it->offset = offset;
+        }
+        GridPlane& pl = *it;
+        if (r.area_m2 > pl.largest) {
+            // The largest face's frame; what was added in another frame is re-expressed.
+            std::vector<std::array<glm::dvec3, 3>> world;
+            for (const auto& t : pl.tris) {
+                std::array<glm::dvec3, 3> w{};
+                for (int k = 0; k < 3; ++k) w[k] = pl.origin + t[k].x * pl.u + t[k].y * pl.v;
+                world.push_back(w);
+            }
+            pl.largest = r.area_m2;
+            pl.origin = r.origin, pl.u = r.u, pl.v = r.v, pl.normal = r.normal;
+            pl.tris.clear();
+            for (const auto& w : world)
+                pl.tris.push_back({pl.local(w[0]), pl.local(w[1]), pl.local(w[2])});
+        }
+        for (int k = r.first_patch; k < r.first_patch + r.patch_count; ++k) {
+            const Patch& p = m.patches[static_cast<std::size_t>(k)];
+            pl.tris.push_back({pl.local(p.p[0]), pl.local(p.p[1]), pl.local(p.p[2])});
         }
     }
-    return false;
+    for (GridPlane& pl : planes) {
+        for (const auto& t : pl.tris) {
+            std::array<double, 4> b{t[0].x, t[0].x, t[0].y, t[0].y};
+            for (const glm::dvec2& q : t) {
+                b[0] = std::min(b[0], q.x), b[1] = std::max(b[1], q.x);
+                b[2] = std::min(b[2], q.y), b[3] = std::max(b[3], q.y);
+            }
+            pl.boxes.push_back(b);
+            pl.s0 = std::min(pl.s0, b[0]), pl.s1 = std::max(pl.s1, b[1]);
+            pl.t0 = std::min(pl.t0, b[2]), pl.t1 = std::max(pl.t1, b[3]);
+        }
+    }
+    return planes;
+}
+
+/// The way most of the regions' area faces: `preferred` where some of them face it.
+glm::dvec3 main_way(const SceneMesh& m, const std::vector<RegionId>& regions,
+                    const std::optional<glm::dvec3>& preferred) {
+    std::vector<std::pair<glm::dvec3, double>> ways;  // orientation, area facing it
+    for (const RegionId id : regions) {
+        const Region& r = m.regions[id.index()];
+        auto it = std::find_if(ways.begin(), ways.end(), [&](const auto& w) {
+            return glm::dot(w.first, r.normal) >= kSameWay;
+        });
+        if (it == ways.end()) {
+            ways.emplace_back(r.normal, 0.0);
+            it = ways.end() - 1;
+        }
+        it->second += r.area_m2;
+    }
+    if (preferred) {
+        const glm::dvec3 n = glm::normalize(*preferred);
+        for (const auto& w : ways) {
+            if (glm::dot(w.first, n) >= kSameWay) return w.first;
+        }
+    }
+    const auto most = std::max_element(
+        ways.begin(), ways.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+    return most != ways.end() ? most->first : glm::dvec3(0.0, 0.0, 1.0);
 }
 
 }  // namespace
@@ -52,8 +168,9 @@ En12464Grid en12464_grid(double su_m, double sv_m) {
     return g;
 }
 
-std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
-    std::vector<GridPoints> grids = build_grids(c.grids, m);
+std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m,
+                                    std::vector<std::string>* warnings) {
+    std::vector<GridPoints> grids = build_grids(c.grids, m, warnings);
     for (GridPoints& g : grids) {
         g.modelling = std::any_of(c.tasks.begin(), c.tasks.end(), [&](const scene::Task& t) {
             return t.modelling && t.cylindrical_grid == g.name;
@@ -62,32 +179,49 @@ std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m) {
     return grids;
 }
 
-std::vector<GridPoints> build_grids(const std::vector<scene::Grid>& grids, const SceneMesh& m) {
+std::vector<GridPoints> build_grids(const std::vector<scene::Grid>& grids, const SceneMesh& m,
+                                    std::vector<std::string>* warnings) {
     std::vector<GridPoints> out;
     for (const scene::Grid& g : grids) {
         GridPoints gp;
         gp.name = g.name;
+        gp.quantity = g.quantity;
+        std::vector<RegionId> fronts;
         for (const RegionId region : find_regions(m, g.over)) {
+            if (!m.regions[region.index()].back) fronts.push_back(region);
+        }
+        // The faces the grid is laid on face one way: its normal's, where the case gives one
+        // and some face it, else the way most of the group's area faces (up, for a floor
+        // whose group holds the bottoms of blocks too).
+        const glm::dvec3 way = main_way(m, fronts, g.normal);
+        const std::vector<GridPlane> planes = grid_planes(m, fronts, way);
+        int others = 0;
+        double other_area = 0.0, used_area = 0.0;
+        for (const RegionId region : fronts) {
             const Region& r = m.regions[region.index()];
-            if (r.back) continue;
-            // The region's extent in its own frame, from its patches' corners in double (the
-            // float occluders put 0.6 m at 0.59999996 m, and 0.6 / 0.2 would floor to 2 cells).
-            double s0 = std::numeric_limits<double>::max(), s1 = -s0, t0 = s0, t1 = -s0;
-            for (const glm::dvec3& p : region_corners(m, region)) {
-                const double s = glm::dot(p - r.origin, r.u), tt = glm::dot(p - r.origin, r.v);
-                s0 = std::min(s0, s), s1 = std::max(s1, s);
-                t0 = std::min(t0, tt), t1 = std::max(t1, tt);
-            }
-            s0 += g.border_m, s1 -= g.border_m, t0 += g.border_m, t1 -= g.border_m;
+            const bool used = glm::dot(r.normal, way) >= kSameWay;
+            (used ? used_area : other_area) += r.area_m2;
+            others += used ? 0 : 1;
+        }
+        if (others > 0 && warnings != nullptr) {
+            const std::size_t used = fronts.size() - static_cast<std::size_t>(others);
+            warnings->push_back(fmt::format(
+                "grid '{}': {} of the {} faces of '{}' ({:.3g} m^2) face another way than "
+                "({:.3f}, {:.3f}, {:.3f}) and are left out; the grid lies on the {} that face "
+                "it ({:.3g} m^2){}",
+                g.name, others, fronts.size(), g.over, other_area, way.x, way.y, way.z, used,
+                used_area, g.normal ? "" : "; give the grid a normal to choose another way"));
+        }
+        gp.normal = g.direction ? *g.direction : g.normal ? glm::normalize(*g.normal) : way;
+        for (const GridPlane& pl : planes) {
+            // The merged area's extent, less the border; whole cells of the given size, or
+            // EN 12464-1's rule, centred on it.
+            const double s0 = pl.s0 + g.border_m, s1 = pl.s1 - g.border_m;
+            const double t0 = pl.t0 + g.border_m, t1 = pl.t1 - g.border_m;
             if (s1 <= s0 || t1 <= t0) continue;
-            gp.normal = g.direction ? *g.direction
-                        : g.normal  ? glm::normalize(*g.normal)
-                                    : r.normal;
-            gp.quantity = g.quantity;
             int nu = 1, nv = 1;
             double step_s = 0.0, step_t = 0.0;
             if (g.spacing_m) {
-                // Given: whole cells of that size, centred on the area.
                 const double spacing = *g.spacing_m;
                 nu = std::max(1, static_cast<int>(std::floor((s1 - s0) / spacing + 1e-9)));
                 nv = std::max(1, static_cast<int>(std::floor((t1 - t0) / spacing + 1e-9)));
@@ -106,18 +240,18 @@ std::vector<GridPoints> build_grids(const std::vector<scene::Grid>& grids, const
             const double ot = t0 + 0.5 * ((t1 - t0) - (nv - 1) * step_t);
             for (int j = 0; j < nv; ++j) {
                 for (int i = 0; i < nu; ++i) {
-                    const glm::dvec3 on_face =
-                        r.origin + (os + i * step_s) * r.u + (ot + j * step_t) * r.v;
-                    if (!inside_region(m, region, on_face)) continue;
-                    gp.points.push_back(on_face + g.height_m * r.normal);
+                    const glm::dvec2 q(os + i * step_s, ot + j * step_t);
+                    if (!pl.clear_of_outline(q, g.border_m)) continue;
+                    gp.points.push_back(pl.origin + q.x * pl.u + q.y * pl.v +
+                                        g.height_m * pl.normal);
                 }
             }
         }
         if (gp.points.empty()) {
             throw scene::InputError(
-                g.loc, fmt::format("grid '{}' has no point: face '{}' is smaller than twice its "
-                                   "border ({} m)",
-                                   g.name, g.over, g.border_m));
+                g.loc, fmt::format("grid '{}' has no point: the faces of '{}' that face ({:.3f}, "
+                                   "{:.3f}, {:.3f}) leave no room inside a border of {} m",
+                                   g.name, g.over, way.x, way.y, way.z, g.border_m));
         }
         out.push_back(std::move(gp));
     }

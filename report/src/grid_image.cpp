@@ -80,8 +80,49 @@ bool build_lattice(const solver::GridResult& g, const std::vector<double>& value
     return true;
 }
 
+/// Points that form no lattice (a grid over faces in several planes, or over faces laid out
+/// apart): each in its cell of a raster of the grid's spacing along e1 and e2, the mean where
+/// several share a cell, NaN where none does. The raster is coarsened where it would pass
+/// kMostCells.
+void snapped_lattice(const solver::GridResult& g, const std::vector<double>& values,
+                     const dvec3& e1, const dvec3& e2, Lattice& out) {
+    constexpr double kMostCells = 4e6;
+    out.origin = g.points.front();
+    out.e1 = e1;
+    out.e2 = e2;
+    double s0 = std::numeric_limits<double>::max(), s1 = -s0, t0 = s0, t1 = -s0;
+    for (const dvec3& p : g.points) {
+        const double s = glm::dot(p - out.origin, e1), t = glm::dot(p - out.origin, e2);
+        s0 = std::min(s0, s), s1 = std::max(s1, s), t0 = std::min(t0, t), t1 = std::max(t1, t);
+    }
+    const double extent = std::max({s1 - s0, t1 - t0, 1e-9});
+    double h =
+        g.spacing_m > 0.0 ? g.spacing_m : extent / std::sqrt(static_cast<double>(g.points.size()));
+    h = std::max(h, extent / std::sqrt(kMostCells));
+    const auto cells = [&](double lo, double hi) {
+        return static_cast<std::size_t>(std::floor((hi - lo) / h + 0.5)) + 1;
+    };
+    const std::size_t ns = cells(s0, s1), nt = cells(t0, t1);
+    out.s.resize(ns);
+    out.t.resize(nt);
+    for (std::size_t i = 0; i < ns; ++i) out.s[i] = s0 + double(i) * h;
+    for (std::size_t j = 0; j < nt; ++j) out.t[j] = t0 + double(j) * h;
+    std::vector<double> sum(ns * nt, 0.0), count(ns * nt, 0.0);
+    for (std::size_t k = 0; k < g.points.size(); ++k) {
+        const dvec3 d = g.points[k] - out.origin;
+        const std::size_t i = nearest(out.s, glm::dot(d, e1)), j = nearest(out.t, glm::dot(d, e2));
+        sum[j * ns + i] += values[k];
+        count[j * ns + i] += 1.0;
+    }
+    out.value.assign(ns * nt, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t c = 0; c < sum.size(); ++c) {
+        if (count[c] > 0.0) out.value[c] = sum[c] / count[c];
+    }
+}
+
 /// The plane's display axes: for a horizontal grid world x to the right and y up (a plan);
-/// otherwise the lattice directions, with the second as close to world up as may be.
+/// otherwise the lattice directions, with the second as close to world up as may be. Points
+/// that form no lattice along either are snapped to a raster (snapped_lattice).
 Lattice lattice_of(const solver::GridResult& g, const std::vector<double>& values) {
     const dvec3 o = g.points.front();
     dvec3 a{0.0}, b{0.0};
@@ -105,19 +146,19 @@ Lattice lattice_of(const solver::GridResult& g, const std::vector<double>& value
                 : dvec3(0, 1, 0);
     }
     const dvec3 n = glm::normalize(glm::cross(a, b));
-    Lattice l;
+    dvec3 e1 = a, e2 = b;
     if (std::abs(n.z) > 0.7) {
-        const dvec3 x = glm::normalize(dvec3(1, 0, 0) - n.x * n);
-        dvec3 y = glm::cross(n, x);
-        if (y.y < 0.0) y = -y;
-        if (build_lattice(g, values, x, y, l)) return l;
+        e1 = glm::normalize(dvec3(1, 0, 0) - n.x * n);
+        e2 = glm::cross(n, e1);
+        if (e2.y < 0.0) e2 = -e2;
     } else {
         dvec3 up = glm::dvec3(0, 0, 1) - n.z * n;
-        up = glm::length(up) > 1e-9 ? glm::normalize(up) : b;
-        const dvec3 right = glm::cross(up, n);
-        if (build_lattice(g, values, right, up, l)) return l;
+        e2 = glm::length(up) > 1e-9 ? glm::normalize(up) : b;
+        e1 = glm::cross(e2, n);
     }
-    build_lattice(g, values, a, b, l);
+    Lattice l;
+    if (build_lattice(g, values, e1, e2, l) || build_lattice(g, values, a, b, l)) return l;
+    snapped_lattice(g, values, e1, e2, l);
     return l;
 }
 

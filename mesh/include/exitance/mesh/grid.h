@@ -40,12 +40,17 @@ struct En12464Grid {
 };
 En12464Grid en12464_grid(double su_m, double sv_m);
 
-/// Lays each grid over its face: cells of the spacing centred on the face's extent less the
-/// border, one point per cell centre inside the face, raised by height_m along the face normal.
+/// Lays each grid over its faces: those of its group that face one way (the grid's normal
+/// where some face it, else the way most of the group's area faces; a warning in `warnings`
+/// counts the others), coplanar ones merged into one area. Cells of the spacing are centred on
+/// the merged area's extent less the border, one point per cell centre at least border_m
+/// inside its outline, raised by height_m along the face normal (docs/case-file.md, [[grid]]).
 /// Throws scene::InputError at the grid when no point fits.
-std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m);
+std::vector<GridPoints> build_grids(const scene::Case& c, const SceneMesh& m,
+                                    std::vector<std::string>* warnings = nullptr);
 /// The same for any list of grids (a case's, or those a check lays over its surfaces).
-std::vector<GridPoints> build_grids(const std::vector<scene::Grid>& grids, const SceneMesh& m);
+std::vector<GridPoints> build_grids(const std::vector<scene::Grid>& grids, const SceneMesh& m,
+                                    std::vector<std::string>* warnings = nullptr);
 
 /// Virtual receivers in one list: every grid's points, every sensor, an eye per observer (the
 /// vertical illuminance on its line of sight from the surfaces only: UGR's background), then

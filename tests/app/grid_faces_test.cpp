@@ -1,0 +1,129 @@
+// Grids laid over mesh floors the way exporters write them (issue 30): a floor cut into
+// uneven polygons, the underside of a plate in the same group, and a raised platform. The
+// grid must lie on the faces that face up, as one area per plane, and its map must render.
+// With every surface black, the only light is one isotropic lamp's, so every grid point must
+// read I cos(theta) / r^2, or 0 where the plate hides the lamp: a closed form, independent of
+// the solver. Spacings 0.02-0.05 m and borders 0-0.05 m are drawn at random (seeded).
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "../support/temp_dir.h"
+#include "exitance/report/grid_image.h"
+#include "pipeline.h"
+
+namespace exitance {
+namespace {
+
+constexpr double kFlux = 3000.0;                    // lm, isotropic
+const glm::dvec3 kLamp{1.37, 1.61, 2.2};            // m
+constexpr double kPlateZ = 0.6;                     // the plate's underside, facing down
+constexpr double kPlate[4] = {0.3, 0.9, 0.4, 1.1};  // its x0, x1, y0, y1
+constexpr double kPlatformZ = 0.25;                 // a raised platform, facing up
+constexpr double kPlatform[4] = {2.2, 2.9, 2.1, 2.9};
+
+/// A 3 x 3 m floor at z = 0.001 in uneven strips, one strip cut again, all in group `floor`
+/// with the plate's underside; the platform's top in the same group.
+std::string floor_obj() {
+    std::string s;
+    int v = 0;
+    const auto quad = [&](double x0, double x1, double y0, double y1, double z, bool down) {
+        const double xs[4] = {x0, x1, x1, x0}, ys[4] = {y0, y0, y1, y1};
+        for (int k = 0; k < 4; ++k) s += fmt::format("v {} {} {}\n", xs[k], ys[k], z);
+        s += down ? fmt::format("f {} {} {} {}\n", v + 1, v + 4, v + 3, v + 2)
+                  : fmt::format("f {} {} {} {}\n", v + 1, v + 2, v + 3, v + 4);
+        v += 4;
+    };
+    s += "g floor\n";
+    const double cuts[6] = {0.0, 0.37, 1.11, 1.5, 2.63, 3.0};
+    for (int k = 0; k < 5; ++k) {
+        if (k == 2) {
+            quad(cuts[k], cuts[k + 1], 0.0, 1.29, 0.001, false);
+            quad(cuts[k], cuts[k + 1], 1.29, 3.0, 0.001, false);
+        } else {
+            quad(cuts[k], cuts[k + 1], 0.0, 3.0, 0.001, false);
+        }
+    }
+    quad(kPlate[0], kPlate[1], kPlate[2], kPlate[3], kPlateZ, true);
+    quad(kPlatform[0], kPlatform[1], kPlatform[2], kPlatform[3], kPlatformZ, false);
+    return s;
+}
+
+/// Whether the segment from p to the lamp passes through the plate or the platform's top
+/// (the platform's sides are not modelled: it is a plate too).
+bool hidden(const glm::dvec3& p) {
+    const auto crosses = [&](double z, const double* r) {
+        if ((p.z - z) * (kLamp.z - z) >= 0.0) return false;
+        const double f = (z - p.z) / (kLamp.z - p.z);
+        const double x = p.x + f * (kLamp.x - p.x), y = p.y + f * (kLamp.y - p.y);
+        return x > r[0] && x < r[1] && y > r[2] && y < r[3];
+    };
+    return crosses(kPlateZ, kPlate) || crosses(kPlatformZ, kPlatform);
+}
+
+TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
+    std::mt19937 rng(30);
+    std::uniform_real_distribution<double> spacing(0.02, 0.05), border(0.0, 0.05);
+    testing::TempDir dir;
+    dir.write("floor.obj", floor_obj());
+    for (int run = 0; run < 4; ++run) {
+        const double h = spacing(rng), b = border(rng);
+        const std::string toml = fmt::format(
+            "name = \"grid-faces\"\n[solver]\nquality = \"draft\"\n"
+            "[[material]]\nname = \"black\"\nreflectance = 0.0\n"
+            "[[surface]]\nname = \"room\"\nbox = {{ min = [0, 0, 0], max = [3, 3, 2.5] }}\n"
+            "material = \"black\"\n"
+            "[[surface]]\nname = \"model\"\nmesh = \"floor.obj\"\nmaterial = \"black\"\n"
+            "two_sided = true\n"
+            "[[luminaire]]\nname = \"lamp\"\nposition = [{}, {}, {}]\nflux_lm = {}\n"
+            "[[grid]]\nname = \"floor\"\nover = \"model/floor\"\nspacing_m = {:.4f}\n"
+            "border_m = {:.4f}\nheight_m = 0.0\n",
+            kLamp.x, kLamp.y, kLamp.z, kFlux, h, b);
+        const std::string path = dir.write("grid.toml", toml).string();
+        app::RunOptions o;
+        app::Prepared p = app::prepare(path, o);
+        // The plate's underside faces down: the grid names it and leaves it out.
+        ASSERT_FALSE(p.mesh.warnings.empty());
+        EXPECT_NE(p.mesh.warnings.back().find("left out"), std::string::npos)
+            << p.mesh.warnings.back();
+        report::RunInfo info;
+        const solver::Solution s = app::run(p, o, info);
+        ASSERT_EQ(s.grids.size(), 1u);
+        const solver::GridResult& g = s.grids[0];
+        // The floor (less the border around its outline) and the platform, cell by cell:
+        // every point on an up-facing plane, none on the plate.
+        const double floor_area = (3.0 - 2.0 * b) * (3.0 - 2.0 * b);
+        const double platform_area = (0.7 - 2.0 * b) * (0.8 - 2.0 * b);
+        const double expected = (floor_area + platform_area) / (h * h);
+        EXPECT_NEAR(double(g.points.size()), expected, 0.05 * expected)
+            << "spacing " << h << ", border " << b;
+        const double intensity = kFlux / (4.0 * std::numbers::pi);
+        int lit = 0;
+        for (std::size_t k = 0; k < g.points.size(); ++k) {
+            const glm::dvec3& q = g.points[k];
+            ASSERT_TRUE(std::abs(q.z - 0.001) < 1e-9 || std::abs(q.z - kPlatformZ) < 1e-9)
+                << "point " << k << " at z " << q.z;
+            const glm::dvec3 d = kLamp - q;
+            const double r2 = glm::dot(d, d);
+            const double e = hidden(q) ? 0.0 : intensity * d.z / (std::sqrt(r2) * r2);
+            lit += e > 0.0 ? 1 : 0;
+            // The solver casts a ray to a point source and evaluates I cos / r^2 in double:
+            // the closed form to rounding, and 0 in the plate's shadow.
+            EXPECT_NEAR(g.lux[k], e, 1e-9 * intensity)
+                << "point " << k << " at (" << q.x << ", " << q.y << ", " << q.z << ")";
+        }
+        EXPECT_GT(lit, static_cast<int>(g.points.size()) / 2);
+        // Two planes make no one lattice: the map still renders, the size it always has.
+        const report::Image img = report::render_grid(g, {kLamp});
+        EXPECT_GT(img.width, 600);
+        EXPECT_GT(img.height, 300);
+    }
+}
+
+}  // namespace
+}  // namespace exitance
