@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/temp_dir.h"
+#include "backends.h"
 #include "exitance/report/grid_image.h"
 #include "pipeline.h"
 
@@ -67,6 +68,12 @@ bool hidden(const glm::dvec3& p) {
 }
 
 TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
+    bool gl = true;
+    try {
+        app::find_backend("gl")->describe();
+    } catch (const solver::BackendError&) {
+        gl = false;  // cpu alone, where no EGL context can be had
+    }
     std::mt19937 rng(30);
     std::uniform_real_distribution<double> spacing(0.02, 0.05), border(0.0, 0.05);
     testing::TempDir dir;
@@ -85,7 +92,10 @@ TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
             "border_m = {:.4f}\nheight_m = 0.0\n",
             kLamp.x, kLamp.y, kLamp.z, kFlux, h, b);
         const std::string path = dir.write("grid.toml", toml).string();
+        // Odd runs on gl (its grid points take the shots by the same rays: VirtualShots).
         app::RunOptions o;
+        const std::string backend = gl && run % 2 == 1 ? "gl" : "cpu";
+        o.overrides = {{"solver.backend", "\"" + backend + "\""}};
         app::Prepared p = app::prepare(path, o);
         // The plate's underside faces down: the grid names it and leaves it out.
         ASSERT_FALSE(p.mesh.warnings.empty());
@@ -101,7 +111,7 @@ TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
         const double platform_area = (0.7 - 2.0 * b) * (0.8 - 2.0 * b);
         const double expected = (floor_area + platform_area) / (h * h);
         EXPECT_NEAR(double(g.points.size()), expected, 0.05 * expected)
-            << "spacing " << h << ", border " << b;
+            << "spacing " << h << ", border " << b << " on " << backend;
         const double intensity = kFlux / (4.0 * std::numbers::pi);
         int lit = 0;
         for (std::size_t k = 0; k < g.points.size(); ++k) {
