@@ -25,13 +25,15 @@ constexpr int kBorderDirections = 32;
 
 /// One plane of a grid's area: the front regions of its group that lie in that plane and face
 /// the grid, merged (a designer's floor is one floor, however many faces an exporter made of
-/// it). Their patches, which cover them exactly, in the plane's frame (origin, u, v).
+/// it). Their occluder triangles, which cover them exactly, in the plane's frame (origin, u,
+/// v).
 struct GridPlane {
     glm::dvec3 origin{0.0}, u{1, 0, 0}, v{0, 1, 0}, normal{0, 0, 1};
     double offset = 0.0;   ///< normal . x on the plane
     double largest = 0.0;  ///< area of the region the frame came from
     std::vector<std::array<glm::dvec2, 3>> tris;
     std::vector<std::array<double, 4>> boxes;  ///< each triangle's s0, s1, t0, t1
+    std::vector<RegionId> regions;
     double s0 = std::numeric_limits<double>::max(), s1 = -s0, t0 = s0, t1 = -s0;
 
     [[nodiscard]] glm::dvec2 local(const glm::dvec3& p) const {
@@ -103,12 +105,30 @@ std::vector<GridPlane> grid_planes(const SceneMesh& m, const std::vector<RegionI
             for (const auto& w : world)
                 pl.tris.push_back({pl.local(w[0]), pl.local(w[1]), pl.local(w[2])});
         }
-        for (int k = r.first_patch; k < r.first_patch + r.patch_count; ++k) {
-            const Patch& p = m.patches[static_cast<std::size_t>(k)];
-            pl.tris.push_back({pl.local(p.p[0]), pl.local(p.p[1]), pl.local(p.p[2])});
+        // The extent from the region's corners in double (the float occluders put 0.6 m at
+        // 0.59999996 m, and 0.6 / 0.2 would floor to 2 cells)...
+        pl.regions.push_back(id);
+        // ... and the inside test from the occluder triangles, which cover the region
+        // exactly whatever its patching.
+        for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
+            if (m.occluders.region[t] != id.value()) continue;
+            std::array<glm::dvec2, 3> tri{};
+            for (int k = 0; k < 3; ++k) {
+                tri[static_cast<std::size_t>(k)] = pl.local(glm::dvec3(
+                    m.occluders
+                        .vertices[m.occluders.indices[3 * t + static_cast<std::size_t>(k)]]));
+            }
+            pl.tris.push_back(tri);
         }
     }
     for (GridPlane& pl : planes) {
+        for (const RegionId id : pl.regions) {
+            for (const glm::dvec3& p : region_corners(m, id)) {
+                const glm::dvec2 q = pl.local(p);
+                pl.s0 = std::min(pl.s0, q.x), pl.s1 = std::max(pl.s1, q.x);
+                pl.t0 = std::min(pl.t0, q.y), pl.t1 = std::max(pl.t1, q.y);
+            }
+        }
         for (const auto& t : pl.tris) {
             std::array<double, 4> b{t[0].x, t[0].x, t[0].y, t[0].y};
             for (const glm::dvec2& q : t) {
@@ -116,8 +136,6 @@ std::vector<GridPlane> grid_planes(const SceneMesh& m, const std::vector<RegionI
                 b[2] = std::min(b[2], q.y), b[3] = std::max(b[3], q.y);
             }
             pl.boxes.push_back(b);
-            pl.s0 = std::min(pl.s0, b[0]), pl.s1 = std::max(pl.s1, b[1]);
-            pl.t0 = std::min(pl.t0, b[2]), pl.t1 = std::max(pl.t1, b[3]);
         }
     }
     return planes;
