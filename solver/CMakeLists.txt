@@ -9,6 +9,7 @@ add_library(exitance_solver
   src/shot_rays.cpp
   src/shot_fates.cpp
   src/virtual_shots.cpp
+  src/receiver_gather.cpp
   src/coarse_lattice.cpp
   src/region_groups.cpp
   src/two_level.cpp

@@ -19,7 +19,6 @@
 
 #include "exitance/solver/exchange.h"
 #include "exitance/solver/form_factor.h"
-#include "exitance/solver/receiver.h"
 #include "exitance/solver/solve.h"
 #include "occluder_scene.h"
 #include "shot_rays.h"
@@ -42,8 +41,6 @@ constexpr double kGaussReach = 4.0;
 /// Beyond this many times a shooter group's radius, the group's four moment points
 /// (CoarseTransport::Impl::far_rule) stand for its patches.
 constexpr double kFarGroup = 4.0;
-/// ... and for a grid point or sensor (receive_exactly), what users read.
-constexpr double kFarGroupReceiver = 8.0;
 /// The cell rule beside a shooter at the coarse level: what a node misjudges there is spread
 /// over its hat's (2 stride - 1)^2 texels, so 2e-3 and 4 x 4 sub-cells suffice.
 constexpr CellRule kCoarseCellRule{2, 2e-3};
@@ -77,11 +74,9 @@ void parallel_range(std::size_t n, Fn&& fn) {
 
 struct CoarseTransport::Impl {
     Impl(const mesh::SceneMesh& mesh, std::shared_ptr<const CoarseLattice> lattice,
-         const mesh::VirtualReceivers& receivers, const Band& band, const BackendOptions& options,
-         const CoarseOptions& coarse_options)
+         const Band& band, const BackendOptions& options, const CoarseOptions& coarse_options)
         : m(mesh),
           L(std::move(lattice)),
-          recv(receivers),
           opt(options),
           co(coarse_options),
           scene(m.occluders, RTC_BUILD_QUALITY_HIGH),
@@ -115,7 +110,6 @@ struct CoarseTransport::Impl {
         unshot.assign(m.patches.size(), 0.0);
         dH.assign(L->size(), 0.0);
         stamp.assign(L->size(), 0);
-        dV.assign(recv.size(), 0.0);
     }
 
     /// Node n's mean form factor to shooter s, 0 where the node lies behind s. Beside the
@@ -220,7 +214,7 @@ struct CoarseTransport::Impl {
                                   0.0};  ///< from target to its farthest patch corner
         dvec3 centroid{0.0};
         double radius = 0.0;  ///< from centroid to its farthest patch corner
-        /// Points a receiver's rays test first (cluster_uniform): group g's target
+        /// Points a node's rays test (receive): group g's target
         /// (probe[2 g]) and its corner farthest from the centroid, pulled 2 % toward the
         /// target (probe[2 g + 1]); only where the group has patches.
         dvec3 probe[8];
@@ -480,184 +474,6 @@ struct CoarseTransport::Impl {
         return sum;
     }
 
-    /// One receiver's values for one cluster (receive_exactly).
-    struct ReceiverCache {
-        bool filled = false;
-        signed char uniform = -2;  ///< cluster_uniform's answer; -2: not yet cast
-        float far_seen[4] = {-1.0f, -1.0f, -1.0f, -1.0f};  ///< visible share; -1: not yet cast
-        std::vector<double> f;  ///< per cluster member: form factor times visibility
-    };
-
-    /// What a grid point or sensor receives: as receive(), but the groups within kFarGroup
-    /// radii patch by patch, each patch's visible share found by adaptive_visibility, and a
-    /// far group's visible share the mean of its patches' weighed by their kernels. They are
-    /// what users read, and few; a group's single ray misjudged a sensor beside a cabinet by
-    /// 0.4 %, and a ray per patch a penumbra from a luminous wall by 19 % (CIE 171 test 5.7).
-    /// `kind` and n as receiver_response takes them: a cylinder or semicylinder has no plane,
-    /// so every target counts as in front of it and the patches' irradiance is integrated
-    /// (receiver_form_factor). `group_rays`: one ray per group also for a plane (the Eh twins
-    /// of a cylindrical grid, which only its modelling ratio reads).
-    ///
-    /// What depends on geometry alone (each near patch's form factor times its visibility, and
-    /// each far group's visibility) is kept in `near` the first time the cluster shoots, and
-    /// read back at its later shots: the sum is the same, term by term.
-    double receive_exactly(const Source& src, const dvec3& q, int kind, const dvec3& n,
-                           bool group_rays, ReceiverCache& near) const {
-        const Cluster& c = src.cluster;
-        const dvec3& ns = c.normal;
-        const dvec3 org = kind == 0 ? q + offset * n : q;
-        const auto seen = [&](const dvec3& target) {
-            return !opt.shadows || (kind == 0 && glm::dot(target - org, n) <= 0.0) ||
-                   rays->clear(org, target, true);
-        };
-        if (near.uniform == -2) near.uniform = static_cast<signed char>(cluster_uniform(c, seen));
-        if (!near.filled) fill_near(c, q, kind, n, group_rays, seen, near);
-        double sum = 0.0;
-        for (int g = 0; g < 4; ++g) {
-            const dvec3 e = q - c.target[g];
-            const bool beyond = glm::dot(e, e) > kFarGroupReceiver * kFarGroupReceiver *
-                                                     c.group_radius[g] * c.group_radius[g];
-            if (src.far[g] && beyond) {
-                double k = 0.0;
-                for (const dvec3& y : src.point[g]) k += response_kernel(q, kind, n, y, ns);
-                if (k <= 0.0) continue;
-                if (near.far_seen[g] < 0.0f) {
-                    near.far_seen[g] = float(group_share(c, g, q, kind, n, near.uniform, seen));
-                }
-                sum += double(near.far_seen[g]) * 0.25 * src.flux[g] * k;
-                continue;
-            }
-            if (beyond) {
-                // A far group whose flux has both signs (far_rule needs one): patch by patch,
-                // not kept (it is rare and its shots few).
-                ReceiverCache once;
-                fill_group(c, g, q, kind, n, group_rays, near.uniform, seen, once.f);
-                for (int i = c.group_first[g]; i < c.group_first[g + 1]; ++i) {
-                    const double f = once.f[static_cast<std::size_t>(i - c.group_first[g])];
-                    if (src.dB[i] != 0.0 && f != 0.0) sum += src.dB[i] * f;
-                }
-                continue;
-            }
-            for (int i = c.group_first[g]; i < c.group_first[g + 1]; ++i) {
-                const double f = near.f[static_cast<std::size_t>(i)];
-                if (src.dB[i] != 0.0 && f != 0.0) sum += src.dB[i] * f;
-            }
-        }
-        return sum;
-    }
-
-    /// Each near group's patches: form factor times visibility (0 where either is 0), into
-    /// out[0 .. group size).
-    template <class Seen>
-    void fill_group(const Cluster& c, int g, const dvec3& q, int kind, const dvec3& n,
-                    bool group_rays, int uniform, const Seen& seen,
-                    std::vector<double>& out) const {
-        out.assign(static_cast<std::size_t>(c.group_first[g + 1] - c.group_first[g]), 0.0);
-        int group_seen = -1;
-        for (int i = c.group_first[g]; i < c.group_first[g + 1]; ++i) {
-            const mesh::Patch& p =
-                m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + i)])];
-            double f = 0.0;
-            if (kind == 0) {
-                f = point_form_factor(q, n, p);
-            } else if (glm::dot(q - p.centroid, p.normal) > offset) {
-                f = receiver_form_factor_quadrature(q, kind, n, p.p, p.normal, p.shape_area_m2);
-            }
-            if (f == 0.0) continue;
-            double visible = 0.0;
-            if (uniform >= 0) {
-                visible = double(uniform);
-            } else if (!group_rays) {
-                visible = patch_share(p, q, kind, n, c.normal, seen);
-            } else {
-                // The Eh twins of a cylindrical grid, which only its modelling ratio reads:
-                // the group's one ray serves its patches.
-                if (group_seen < 0) group_seen = seen(c.target[g]) ? 1 : 0;
-                visible = group_seen != 0 ? 1.0 : 0.0;
-            }
-            out[static_cast<std::size_t>(i - c.group_first[g])] = visible * f;
-        }
-    }
-
-    /// The share of patch p that receiver q (kind, n as receive_exactly takes them) sees:
-    /// adaptive_visibility, each part weighed by its exact form factor from a plane, by its
-    /// response kernel times its area from a cylinder or semicylinder.
-    template <class Seen>
-    double patch_share(const mesh::Patch& p, const dvec3& q, int kind, const dvec3& n,
-                       const dvec3& ns, const Seen& seen) const {
-        if (!opt.shadows) return 1.0;
-        const std::array<dvec3, 3> tri{p.p[0], p.p[1], p.p[2]};
-        const auto weight = [&](const std::array<dvec3, 3>& t) {
-            if (kind == 0) return form_factor_exact(q, n, t.data(), 3);
-            const double area = 0.5 * glm::length(glm::cross(t[1] - t[0], t[2] - t[0]));
-            return area * response_kernel(q, kind, n, (t[0] + t[1] + t[2]) / 3.0, ns);
-        };
-        return adaptive_visibility(tri, seen, weight);
-    }
-
-    /// Whether receiver q sees all of cluster c (1), none of it (0) or some (-1), judged by
-    /// the rays to its probes: where they agree, no patch needs rays of its own. A shadow edge
-    /// that crosses the cluster parts its probes, unless it cuts off less than a probe
-    /// spacing at its rim.
-    template <class Seen>
-    int cluster_uniform(const Cluster& c, const Seen& seen) const {
-        if (!opt.shadows) return 1;
-        int count = 0, probes = 0;
-        for (int g = 0; g < 4; ++g) {
-            if (c.group_first[g + 1] == c.group_first[g]) continue;
-            for (int k = 2 * g; k < 2 * g + 2; ++k, ++probes) count += seen(c.probe[k]) ? 1 : 0;
-        }
-        return count == probes ? 1 : count == 0 ? 0 : -1;
-    }
-
-    /// A far group's visible share from q: its patches' shares weighed by their kernels times
-    /// their areas (`uniform` as cluster_uniform answers: where the cluster is seen or hidden
-    /// whole, that).
-    template <class Seen>
-    double group_share(const Cluster& c, int g, const dvec3& q, int kind, const dvec3& n,
-                       int uniform, const Seen& seen) const {
-        if (uniform >= 0) return double(uniform);
-        double visible = 0.0, all = 0.0;
-        for (int i = c.group_first[g]; i < c.group_first[g + 1]; ++i) {
-            const mesh::Patch& p =
-                m.patches[static_cast<std::size_t>(members[static_cast<std::size_t>(c.first + i)])];
-            const double w = p.shape_area_m2 * response_kernel(q, kind, n, p.centroid, c.normal);
-            if (w <= 0.0) continue;
-            all += w;
-            visible += w * patch_share(p, q, kind, n, c.normal, seen);
-        }
-        return all > 0.0 ? visible / all : 1.0;
-    }
-
-    /// The near groups' values of one receiver for the cluster's later shots.
-    template <class Seen>
-    void fill_near(const Cluster& c, const dvec3& q, int kind, const dvec3& n, bool group_rays,
-                   const Seen& seen, ReceiverCache& near) const {
-        near.filled = true;
-        std::vector<double> group;
-        for (int g = 0; g < 4; ++g) {
-            const dvec3 e = q - c.target[g];
-            if (glm::dot(e, e) >
-                kFarGroupReceiver * kFarGroupReceiver * c.group_radius[g] * c.group_radius[g]) {
-                continue;
-            }
-            if (near.f.empty()) near.f.assign(static_cast<std::size_t>(c.count), 0.0);
-            fill_group(c, g, q, kind, n, group_rays, near.uniform, seen, group);
-            std::copy(group.begin(), group.end(), near.f.begin() + c.group_first[g]);
-        }
-    }
-
-    /// point_kernel for any kind of receiver: its response to the direction of y, times
-    /// cos(theta_s) / (pi d^2).
-    static double response_kernel(const dvec3& q, int kind, const dvec3& n, const dvec3& y,
-                                  const dvec3& ns) {
-        if (kind == 0) return point_kernel(q, n, y, ns);
-        const dvec3 d = y - q;
-        const double d2 = glm::dot(d, d);
-        const dvec3 u = d / std::sqrt(d2);
-        return receiver_response(kind, n, u) * std::max(0.0, -glm::dot(ns, u)) / (kPi * d2);
-    }
-
     [[nodiscard]] const dvec3& node_normal(std::size_t n) const { return L->normal[n]; }
 
     /// A block of one region's lattice: columns a0..a1, rows b0..b1 (corners included).
@@ -673,7 +489,6 @@ struct CoarseTransport::Impl {
 
     const mesh::SceneMesh& m;
     std::shared_ptr<const CoarseLattice> L;
-    mesh::VirtualReceivers recv;
     BackendOptions opt;
     CoarseOptions co;
     EmbreeScene scene;  ///< before rays, which hold its scene
@@ -682,22 +497,8 @@ struct CoarseTransport::Impl {
     std::shared_ptr<const ExchangeTable> exchange;
     std::vector<std::int32_t> refl_first, refl_patch;
     std::vector<double> refl_w, absorb_w;
-    std::vector<double> unshot, dH, dV;
+    std::vector<double> unshot, dH;
     std::vector<Cluster> clusters;
-    /// Per cluster, per virtual receiver: what receive_exactly keeps from its first shot.
-    /// Made at a cluster's first shot while clusters x receivers stays within kCacheEntries.
-    std::vector<std::vector<ReceiverCache>> receiver_cache;
-    static constexpr std::size_t kCacheEntries = std::size_t(1) << 22;
-
-    /// The cluster's receiver cache, or null past the budget.
-    std::vector<ReceiverCache>* receiver_cache_for(const Cluster& cl) {
-        if (clusters.size() * recv.size() > kCacheEntries) return nullptr;
-        if (receiver_cache.empty()) receiver_cache.resize(clusters.size());
-        std::vector<ReceiverCache>& c =
-            receiver_cache[static_cast<std::size_t>(&cl - clusters.data())];
-        if (c.empty()) c.resize(recv.size());
-        return &c;
-    }
     std::vector<std::int32_t> members;
     std::vector<double> member_dB;
     /// stamp[n] == 2 shot + 1: evaluated in this shot; 2 shot + 2: interpolated.

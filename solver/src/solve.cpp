@@ -9,6 +9,7 @@
 #include "exitance/solver/two_level.h"
 #include "exitance/base/check.h"
 #include "exitance/base/stopwatch.h"
+#include "receiver_gather.h"
 #include "shot_fates.h"
 
 #include <algorithm>
@@ -311,7 +312,9 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
                        Solution& s) {
     BandOutcome out;
     out.band = make(m);
-    backend.upload(m, receivers, out.band, bo);
+    BackendOptions sources_only = bo;
+    sources_only.receivers_take_patch_shots = false;
+    backend.upload(m, receivers, out.band, sources_only);
     const Overshoot ov = plan_overshoot(options.overshoot, m, out.band, enclosure);
     out.overshoot = ov.why;
     CompensatedSum emitted, gross, escaped, backs, discretisation;
@@ -382,6 +385,9 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         backend.read_irradiance(H, vH);
         std::vector<std::int32_t> old;
         if (two_level.on) {
+            // The receivers' direct light: the luminaires' (the backend's) and the luminous
+            // surfaces', which the backend's receivers no longer take (receiver_gather.h).
+            add_emitters_at_receivers(m, receivers, out.band, bo, vH);
             // A receiver in the dark is weighed against a tenth of the mean.
             std::vector<double> exitance(H.size());
             for (std::size_t t = 0; t < H.size(); ++t) {
@@ -442,7 +448,7 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
             const Fate f = fates.patch(p);
             return std::pair{f.missed, f.backs};
         };
-        CoarseTransport coarse(m, lattice, receivers, out.band, bo, co);
+        CoarseTransport coarse(m, lattice, out.band, bo, co);
         std::vector<double> flux;
         backend.read_patch_unshot(flux);
         coarse.set_unshot(std::move(flux));
@@ -463,12 +469,13 @@ BandOutcome shoot_band(const std::function<Band(const mesh::SceneMesh&)>& make, 
         s.closure_lm += coarse.closure_lm();
         s.coarse_shooters = coarse.shooters();
         add_interpolated(*lattice, coarse.node_H(), out.H);
-        for (std::size_t k = 0; k < out.virtual_H.size(); ++k)
-            out.virtual_H[k] += coarse.virtual_H()[k];
         const StageTimes ct = coarse.times();
         s.coarse_stage.projection += ct.projection;
         s.coarse_stage.form_factor += ct.form_factor;
     }
+    // The surfaces' light at the grid points and sensors, from the texels (receiver_gather.h):
+    // the backend's receivers took the light sources' shots alone.
+    gather_at_receivers(m, receivers, out.band, out.H, bo, out.virtual_H);
     out.solve_s = seconds_since(t0);
     out.converged = unshot <= target;
     // Absorbed from the answer itself, texel by texel, independently of the shots' tallies;

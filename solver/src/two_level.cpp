@@ -14,12 +14,10 @@
 namespace exitance::solver {
 
 CoarseTransport::CoarseTransport(const mesh::SceneMesh& m,
-                                 std::shared_ptr<const CoarseLattice> lattice,
-                                 const mesh::VirtualReceivers& receivers, const Band& band,
+                                 std::shared_ptr<const CoarseLattice> lattice, const Band& band,
                                  const BackendOptions& options, const CoarseOptions& coarse)
-    : impl_(std::make_unique<Impl>(m, std::move(lattice), receivers, band, options, coarse)) {
+    : impl_(std::make_unique<Impl>(m, std::move(lattice), band, options, coarse)) {
     node_H_.assign(impl_->L->size(), 0.0);
-    virtual_H_.assign(receivers.size(), 0.0);
 }
 
 CoarseTransport::~CoarseTransport() = default;
@@ -242,17 +240,6 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux, double arriving)
     }
     interpolated_ += im.fill_accepted(accepted, evaluated, filled, touched);
 
-    const auto t0 = std::chrono::steady_clock::now();
-    std::vector<Impl::ReceiverCache>* cache = im.receiver_cache_for(cl);
-    parallel_range(im.recv.size(), [&](std::size_t k) {
-        Impl::ReceiverCache once;
-        im.dV[k] = im.receive_exactly(src, im.recv.position[k], receiver_kind(im.recv.quantity[k]),
-                                      im.recv.normal[k],
-                                      k >= static_cast<std::size_t>(im.recv.companion_first),
-                                      cache != nullptr ? (*cache)[k] : once);
-    });
-    times_.form_factor += seconds_since(t0);
-
     // In node order, so the sums do not depend on the thread count or the blocks.
     std::sort(touched.begin(), touched.end());
     if (co.closed) {
@@ -286,7 +273,6 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux, double arriving)
             reflected.add(r);
         }
     }
-    for (std::size_t k = 0; k < im.recv.size(); ++k) virtual_H_[k] += im.dV[k];
     ShotTally tally;
     tally.shot_lm = shot_flux.value();
     tally.arrived_lm = arrived.value();

@@ -89,6 +89,7 @@ void VirtualShots::point(const PointSource& src) {
 
 void VirtualShots::patch(const mesh::Patch& s, double dB) {
     Impl& im = *impl_;
+    if (!im.options.receivers_take_patch_shots) return;
     const double nf = im.options.near_factor;
     im.from_patch(s, [&](std::size_t k) {
         return dB * receiver_form_factor(im.recv.position[k], im.kind[k], im.recv.normal[k], s.p,

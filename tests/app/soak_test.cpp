@@ -30,13 +30,11 @@ namespace exitance {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-/// How far a sensor may lie from the reference at quality normal, on either backend (gl's
-/// grid points and sensors take every shot by the same rays as cpu's: solver::VirtualShots).
-/// The bar the project aims for is 1 %; over CI's 50 scenes 5 sensors lie beyond 1.5 % (3 x
-/// the reference's interval), all low, worst -2.5 % (seed 1018 s0, 2.43 lx of 2.49; seed 1014
-/// s2, 0.15 m from a wall of reflectance 0.68, -2.1 %, where texel transport reads -0.6 %): the
-/// coarse level's node values. docs/ACCURACY.md "Soak". Held at 3 % until that is cured.
-constexpr double kSoakBar = 0.03;
+/// How far a sensor may lie from the reference at quality normal, on either backend (beside 3
+/// x the reference's interval): the 1 % issue 29 asks for. Sensors gather the solved texels
+/// (docs/design.md §3.9); while they summed the coarse level's shots, 5 of CI's 204 values
+/// lay beyond it, worst -2.5 % (seed 1018 s0). docs/ACCURACY.md "Soak".
+constexpr double kSoakBar = 0.01;
 
 /// A solid box [-sx, sx] x [-sy, sy] x [0, h] as OBJ, its faces counter-clockwise seen from
 /// outside.

@@ -60,6 +60,11 @@ struct BackendOptions {
     int shooter_samples = 4;     ///< visibility samples on a shooting patch (power of 4 used)
     double near_factor = 100.0;  ///< exact form factor when r < near_factor * sqrt(A_s)
     bool pair_culling = true;    ///< skip region pairs that cannot exchange (ExchangeTable)
+    /// Whether grid points and sensors take patch shots (solver::VirtualShots::patch). The
+    /// solve turns it off: it gathers the surfaces' light at them from the texels once the
+    /// band is solved (docs/design.md §3.9), and its receivers take the light sources' shots
+    /// alone. Calibration's response per patch needs it on.
+    bool receivers_take_patch_shots = true;
     /// The mesh's table, built once by the caller for every band it uploads (refinement keeps
     /// the regions); null: the backend builds its own.
     std::shared_ptr<const ExchangeTable> exchange;

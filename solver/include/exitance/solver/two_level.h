@@ -3,7 +3,7 @@
 /// Shots that make detail (luminaires, and patches holding a large share of the flux) land
 /// on every texel through a backend; the rest land on a coarse lattice of nodes per region,
 /// and every texel reads its share of that light bilinearly from the four nodes around it.
-/// Grid points and sensors receive every shot exactly, as before.
+/// Grid points and sensors gather the solved texels (docs/design.md §3.9).
 ///
 /// A node n has a hat function phi_n over its region's texels (bilinear, reaching `stride`
 /// texels either way); the hats sum to 1 at every texel. The node stands for the area
@@ -126,14 +126,15 @@ struct CoarseOptions {
     std::function<std::pair<double, double>(std::size_t patch)> fate;
 };
 
-/// One band's coarse shooting: unshot flux per patch, irradiance per node and per virtual
-/// receiver, double precision, Embree visibility (the same rays as the CPU reference, for
-/// either backend), TBB over receivers, sums in a fixed order (deterministic).
+/// One band's coarse shooting: unshot flux per patch, irradiance per node, double precision,
+/// Embree visibility (the same rays as the CPU reference, for either backend), TBB over
+/// nodes, sums in a fixed order (deterministic). Grid points and sensors gather the solved
+/// texels instead (docs/design.md §3.9).
 class CoarseTransport {
 public:
     CoarseTransport(const mesh::SceneMesh& m, std::shared_ptr<const CoarseLattice> lattice,
-                    const mesh::VirtualReceivers& receivers, const Band& band,
-                    const BackendOptions& options, const CoarseOptions& coarse = {});
+                    const Band& band, const BackendOptions& options,
+                    const CoarseOptions& coarse = {});
     ~CoarseTransport();
     CoarseTransport(const CoarseTransport&) = delete;
     CoarseTransport& operator=(const CoarseTransport&) = delete;
@@ -146,13 +147,12 @@ public:
     /// when none holds any.
     [[nodiscard]] std::pair<int, double> select_shooter() const;
     /// Every patch of the shooter sends omega times its unshot flux (its own exitance over
-    /// its triangle) onto the nodes and virtual receivers and keeps (1 - omega) of it: 1 is
+    /// its triangle) onto the nodes and keeps (1 - omega) of it: 1 is
     /// plain shooting, above 1 overshooting (ShootingBackend::shoot_patch).
     ShotTally shoot(int shooter, double omega);
     [[nodiscard]] double unshot_lm() const;
     [[nodiscard]] double unshot_magnitude_lm() const;
     [[nodiscard]] const std::vector<double>& node_H() const { return node_H_; }
-    [[nodiscard]] const std::vector<double>& virtual_H() const { return virtual_H_; }
     [[nodiscard]] StageTimes times() const { return times_; }
     /// Nodes evaluated (form factor and visibility) and interpolated, over all shots.
     [[nodiscard]] long long evaluated() const { return evaluated_; }
@@ -169,7 +169,7 @@ private:
 
     struct Impl;
     std::unique_ptr<Impl> impl_;
-    std::vector<double> node_H_, virtual_H_;
+    std::vector<double> node_H_;
     StageTimes times_;
     long long evaluated_ = 0, interpolated_ = 0;
     double closure_lm_ = 0.0;
