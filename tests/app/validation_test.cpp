@@ -122,9 +122,11 @@ TEST_P(Conformance, V3AreaSourceToAPoint) {
     const double exact =
         1000.0 * 2.0 * (1.0 / std::sqrt(2.0)) * std::atan(1.0 / std::sqrt(2.0)) / (2.0 * kPi);
     EXPECT_NEAR(exact, 138.532, 1e-3);  // docs/validation.md V3's value
-    // The panel's patches shoot the flux their texels hold from their own triangles; texel
-    // ownership along patch edges shifts it by up to a texel: 0.2 % measured, 1 % the bar.
-    EXPECT_NEAR(r.s.sensor_lux[0], exact, 0.01 * exact);
+    // The luminous panel reaches the point as a light source: its triangles' exact form
+    // factors in double (docs/decisions/0012). -2.8e-6 measured on both backends; 1e-4 the
+    // bar. (While the point summed the patch shots, texel ownership along patch edges moved
+    // the panel's flux by up to a texel: +1.9e-3.)
+    EXPECT_NEAR(r.s.sensor_lux[0], exact, 1e-4 * exact);
     std::printf("V3 on %s: error %.2e\n", GetParam().c_str(), r.s.sensor_lux[0] / exact - 1);
     expect_all_checks_pass(r);
 }
