@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <fmt/format.h>
 
+#include "exitance/base/warnings.h"
 #include "exitance/gpu/gl_backend.h"
 #include "exitance/reference/reference.h"
 #include "exitance/report/html_report.h"
@@ -38,6 +39,7 @@ struct CommonArgs {
     std::vector<std::string> sets;
     std::string backend, quality;
     bool quiet = false;
+    bool verbose = false;
     bool profile = false;
     int threads = 0;
 };
@@ -59,9 +61,13 @@ app::RunOptions run_options(const CommonArgs& a) {
     return o;
 }
 
-void print_warnings(const app::Prepared& p) {
-    for (const auto& w : p.c.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    for (const auto& w : p.mesh.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+/// The case's and the mesh's warnings, a repeated one once with its count unless `verbose`.
+void print_warnings(const app::Prepared& p, bool verbose) {
+    std::vector<std::string> all = p.c.warnings;
+    all.insert(all.end(), p.mesh.warnings.begin(), p.mesh.warnings.end());
+    for (const auto& w : verbose ? all : tally_warnings(all)) {
+        std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
 }
 
 /// Exit 3 with what stopped short, on stderr; 0 when every band converged.
@@ -100,7 +106,7 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg, const ReferenceAr
     const app::RunOptions o = run_options(a);
     app::Prepared p = app::prepare(a.case_path, o);
     app::throw_if_interrupted("while reading and meshing the case", "nothing was written");
-    print_warnings(p);
+    print_warnings(p, a.verbose);
     if (const std::string why = app::nothing_emits(p); !why.empty()) {
         throw scene::InputError({p.c.path.string(), 1, 1}, why);
     }
@@ -152,7 +158,7 @@ int cmd_reference(const CommonArgs& a, const std::string& out_arg, const Referen
     app::Prepared p = app::prepare(a.case_path, o);
     reference::check_supported(p.c);
     app::throw_if_interrupted("while reading and meshing the case", "nothing was written");
-    print_warnings(p);
+    print_warnings(p, a.verbose);
     const report::ReferenceRun run = app::run_reference(p, ra.settings, o.progress);
     app::throw_if_interrupted("during the reference", "nothing was written");
     const std::filesystem::path out =
@@ -196,7 +202,7 @@ std::string describe_task(const scene::Task& t) {
 int cmd_check(const CommonArgs& a) {
     const app::RunOptions o = run_options(a);
     const app::Prepared p = app::prepare(a.case_path, o);
-    print_warnings(p);
+    print_warnings(p, a.verbose);
     if (const std::string why = app::nothing_emits(p); !why.empty()) {
         std::fprintf(stderr, "warning: %s\n", why.c_str());
     }
@@ -283,7 +289,7 @@ int cmd_validate(const std::vector<std::string>& cases, const CommonArgs& a) {
 int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
     const app::RunOptions o = run_options(a);
     app::Prepared p = app::prepare(a.case_path, o);
-    print_warnings(p);
+    print_warnings(p, a.verbose);
     const auto t0 = std::chrono::steady_clock::now();
     std::string note;
     auto backend = app::make_backend(p.c.solver, note);
@@ -307,7 +313,7 @@ int cmd_viewfactors(const CommonArgs& a, const std::string& out_arg) {
 int cmd_fit(const CommonArgs& a, const std::string& out_arg, const std::string& measurements) {
     const app::RunOptions o = run_options(a);
     app::Prepared p = app::prepare(a.case_path, o);
-    print_warnings(p);
+    print_warnings(p, a.verbose);
     report::RunInfo info;
     const app::FitRun r = app::fit_case(p, o, measurements, info);
     for (const std::string& w : r.fit.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -480,6 +486,8 @@ int main(int argc, char** argv) {
                 ->check(CLI::IsMember(names));
         }
         sub->add_flag("--quiet", a.quiet, "no progress on stderr");
+        sub->add_flag("--verbose", a.verbose,
+                      "every instance of a repeated warning (else one line with its count)");
         sub->add_option("--threads", a.threads, "worker threads (default: all cores)")
             ->check(CLI::Range(1, 4096));
     };

@@ -116,6 +116,20 @@ void add_mesh_faces(const scene::Case& c, const scene::Surface& s, int surface,
         }
         return true;
     };
+    // A material name the case does not define: one warning per name, with its faces' count
+    // (an imported atrium's 27 160 faces named 20 of them).
+    std::map<std::string, std::size_t> missing;
+    for (const FileFace& ff : fm.faces) {
+        if (!ff.material.empty() && c.find_material(ff.material) < 0) ++missing[ff.material];
+    }
+    for (const auto& [name, faces] : missing) {
+        // OBJ says usemtl; the Assimp formats name a material.
+        const bool obj = lower_extension(s.mesh_path) == ".obj";
+        warnings.push_back(
+            fmt::format("{}: {} '{}' names no [[material]] ({} face{}); surface '{}' uses '{}'",
+                        s.mesh_path.string(), obj ? "usemtl" : "material", name, faces,
+                        faces == 1 ? "" : "s", s.name, c.materials[s.material].name));
+    }
     std::vector<int> comp(n, -1);
     int ncomp = 0;
     for (std::size_t f0 = 0; f0 < n; ++f0) {
@@ -147,16 +161,7 @@ void add_mesh_faces(const scene::Case& c, const scene::Surface& s, int surface,
             in.material = s.material;
             if (!ff.material.empty()) {
                 const int m = c.find_material(ff.material);
-                if (m >= 0) {
-                    in.material = m;
-                } else {
-                    // OBJ says usemtl; the Assimp formats name a material.
-                    const bool obj = lower_extension(s.mesh_path) == ".obj";
-                    warnings.push_back(
-                        fmt::format("{}: {} '{}' names no [[material]]; surface '{}' uses '{}'",
-                                    s.mesh_path.string(), obj ? "usemtl" : "material", ff.material,
-                                    s.name, c.materials[s.material].name));
-                }
+                if (m >= 0) in.material = m;
             }
             in.bc = s.bc;
             in.two_sided = s.two_sided;

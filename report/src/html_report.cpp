@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "exitance/base/warnings.h"
 #include "exitance/report/grid_image.h"
 #include "exitance/report/view_files.h"
 #include "exitance/solver/sky.h"
@@ -348,9 +349,9 @@ std::string report_html(const scene::Case& c, const mesh::SceneMesh& m,
     // Warnings.
     if (!c.warnings.empty() || !m.warnings.empty()) {
         h << "<h2 id=\"warnings\">Warnings</h2>\n<ul>\n";
-        for (const std::string& w : c.warnings)
-            h << "<li class=\"warn\">" << markup_escape(w) << "</li>\n";
-        for (const std::string& w : m.warnings)
+        std::vector<std::string> all = c.warnings;
+        all.insert(all.end(), m.warnings.begin(), m.warnings.end());
+        for (const std::string& w : tally_warnings(all))
             h << "<li class=\"warn\">" << markup_escape(w) << "</li>\n";
         h << "</ul>\n";
     }

@@ -7,9 +7,11 @@
 #include <fstream>
 #include <optional>
 
-#include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
+#include "exitance/base/warnings.h"
 #include "exitance/mesh/grid.h"
 #include "exitance/mesh/scene_mesh.h"
 #include "../support/scene_builders.h"
@@ -160,6 +162,44 @@ TEST(SceneMesh, ObjGroupsBecomePlanarRegionsWithTheirOwnNames) {
     }
     EXPECT_EQ(top, 1);
     EXPECT_EQ(sides, 4);
+}
+
+TEST(SceneMesh, AMissingMaterialIsOneWarningWithItsFacesCount) {
+    // 40 separate quads (each its own region) that name one material the case lacks, two
+    // that name another: one warning per name, with its faces' count (issue 30: an atrium's
+    // 27 160 faces printed one line each).
+    const auto dir = std::filesystem::temp_directory_path() / "exitance-missing-material-test";
+    std::filesystem::create_directories(dir);
+    std::string obj;
+    for (int k = 0; k < 42; ++k) {
+        const double x = 2.0 * k;
+        obj += fmt::format("v {} 0 0\nv {} 0 0\nv {} 1 0\nv {} 1 0\n", x, x + 1, x + 1, x);
+        obj += fmt::format("usemtl {}\nf {} {} {} {}\n", k < 40 ? "oak" : "brass", 4 * k + 1,
+                           4 * k + 2, 4 * k + 3, 4 * k + 4);
+    }
+    std::ofstream(dir / "tiles.obj") << obj;
+    const scene::Case c = mesh_case("tiles", dir / "tiles.obj");
+    const SceneMesh m = build_scene_mesh(c, settings(0.25, 0.5));
+    std::filesystem::remove_all(dir);
+    std::vector<std::string> named;
+    for (const std::string& w : m.warnings) {
+        if (w.find("names no [[material]]") != std::string::npos) named.push_back(w);
+    }
+    ASSERT_EQ(named.size(), 2u);
+    EXPECT_NE(named[0].find("usemtl 'brass' names no [[material]] (2 faces)"), std::string::npos)
+        << named[0];
+    EXPECT_NE(named[1].find("usemtl 'oak' names no [[material]] (40 faces)"), std::string::npos)
+        << named[1];
+}
+
+TEST(Warnings, ARepeatedMessageIsOneLineWithItsCountInFirstAppearanceOrder) {
+    const std::vector<std::string> all = {"b", "a", "b", "c", "b", "a"};
+    const std::vector<std::string> got = tally_warnings(all);
+    ASSERT_EQ(got.size(), 3u);
+    EXPECT_EQ(got[0], "b (3 times)");
+    EXPECT_EQ(got[1], "a (2 times)");
+    EXPECT_EQ(got[2], "c");
+    EXPECT_TRUE(tally_warnings({}).empty());
 }
 
 TEST(SceneMesh, ANearlyFlatExportedWallIsOneRegionAndFacetsStayApart) {
