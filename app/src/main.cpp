@@ -126,7 +126,7 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg, const ReferenceAr
     report::write_outputs(out, p.c, p.mesh, p.plan, s, info, views);
     app::throw_if_interrupted(
         "while writing the report",
-        fmt::format("the report in {} is complete (each file is written whole, then renamed)",
+        fmt::format("the report in {} is complete (written whole beside it, then put in its place)",
                     out.string()));
     std::fputs(report::format_summary(p.c, p.mesh, p.plan, s, info).c_str(), stdout);
     for (const solver::ViewImage& v : views) {

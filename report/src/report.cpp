@@ -16,7 +16,6 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <set>
 #include <stdexcept>
 #include <vector>
 #include <cstring>
@@ -212,31 +211,56 @@ void write_all_outputs(const std::filesystem::path& dir, const scene::Case& c,
 void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
                    const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
                    const std::vector<solver::ViewImage>& views) {
-    // Everything or nothing: where a file cannot be written (a full disk, a folder that is not
-    // writable) what this run wrote is removed again, the folder too where it made it.
-    const bool existed = std::filesystem::exists(dir);
-    std::set<std::filesystem::path> before;
+    namespace fs = std::filesystem;
+    // A result set is written whole into <dir>.partial beside it, then put in its place. A run
+    // that fails, or is killed while writing, leaves the previous set whole (and at most that
+    // folder), never a mix of two runs' files (issue 30: a crash in the grid's map left new
+    // CSVs beside an older report.html).
+    const fs::path target = dir.has_filename() ? dir : dir.parent_path();
+    const fs::path staging = target.string() + ".partial", old = target.string() + ".old";
     std::error_code ec;
-    if (existed) {
-        for (const auto& e : std::filesystem::recursive_directory_iterator(dir, ec))
-            before.insert(e.path());
+    if (fs::exists(target, ec) && fs::is_directory(target, ec) && !fs::is_empty(target, ec) &&
+        !fs::exists(target / "summary.json", ec)) {
+        throw std::runtime_error(fmt::format(
+            "the output folder {} holds files but no summary.json, so it is not a result set "
+            "this program wrote; give an empty or new folder (--out), or empty this one",
+            target.string()));
     }
-    try {
-        write_all_outputs(dir, c, m, plan, s, info, views);
-    } catch (const std::exception& e) {
-        if (!existed) {
-            std::filesystem::remove_all(dir, ec);
-        } else {
-            std::vector<std::filesystem::path> made;
-            for (const auto& f : std::filesystem::recursive_directory_iterator(dir, ec)) {
-                if (!before.count(f.path())) made.push_back(f.path());
-            }
-            // Deepest first, so that a folder this run made goes after its files.
-            std::sort(made.rbegin(), made.rend());
-            for (const auto& f : made) std::filesystem::remove(f, ec);
+    fs::remove_all(staging, ec);
+    // Errors name the files where the user will look for them.
+    const auto shown = [&](const std::string& what) {
+        std::string out = what;
+        const std::string from = staging.string(), to = target.string();
+        for (std::size_t at = out.find(from); at != std::string::npos;
+             at = out.find(from, at + to.size())) {
+            out.replace(at, from.size(), to);
         }
-        throw;
+        return out;
+    };
+    try {
+        write_all_outputs(staging, c, m, plan, s, info, views);
+    } catch (const std::exception& e) {
+        fs::remove_all(staging, ec);
+        throw std::runtime_error(shown(e.what()));
     }
+    fs::remove_all(old, ec);
+    if (fs::exists(target, ec)) {
+        fs::rename(target, old, ec);
+        if (ec) {
+            fs::remove_all(staging, ec);
+            throw std::runtime_error(fmt::format("cannot replace the output folder {}: {}",
+                                                 target.string(), ec.message()));
+        }
+    }
+    fs::rename(staging, target, ec);
+    if (ec) {
+        const std::string why = ec.message();
+        fs::rename(old, target, ec);  // the previous set back
+        fs::remove_all(staging, ec);
+        throw std::runtime_error(
+            fmt::format("cannot write the output folder {}: {}", target.string(), why));
+    }
+    fs::remove_all(old, ec);
 }
 
 namespace {

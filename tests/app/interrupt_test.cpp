@@ -202,15 +202,28 @@ TEST_F(Interrupt, AFullDiskExitsOneWithThePathAndTheReasonAndLeavesNothing) {
                                             (out / "patches.csv").string() + ": File too large");
     EXPECT_FALSE(fs::exists(out)) << "the folder it made stays";
 
-    // Into a folder holding an earlier complete report: that report's summary.json (the mark
-    // of a complete report) goes, and nothing of this run stays.
+    // Into a folder holding an earlier complete report: the new set is written beside it and
+    // fails, so the earlier report stays whole, file for file and byte for byte, and nothing
+    // of this run stays beside it (issue 30: never a mix of two runs).
     const fs::path again = dir_ / "again";
     ASSERT_EQ(solve(again, 0), 0) << read(dir_ / "log");
     const std::vector<fs::path> earlier = listing(again);
+    const std::string summary = read(again / "summary.json");
     EXPECT_EQ(solve(again, 64 * 1024), 1) << read(dir_ / "log");
-    std::vector<fs::path> left = earlier;
-    left.erase(std::find(left.begin(), left.end(), again / "summary.json"));
-    EXPECT_EQ(listing(again), left);
+    EXPECT_EQ(first_line(dir_ / "log"), "exitance: error: cannot write " +
+                                            (again / "patches.csv").string() + ": File too large");
+    EXPECT_EQ(listing(again), earlier);
+    EXPECT_EQ(read(again / "summary.json"), summary);
+    EXPECT_FALSE(fs::exists(dir_ / "again.partial"));
+    EXPECT_FALSE(fs::exists(dir_ / "again.old"));
+
+    // A folder of someone else's files is not taken for a result set: refused, left alone.
+    fs::create_directories(dir_ / "mine");
+    std::ofstream(dir_ / "mine" / "notes.txt") << "keep";
+    EXPECT_EQ(solve(dir_ / "mine", 0), 1);
+    EXPECT_NE(first_line(dir_ / "log").find("holds files but no summary.json"), std::string::npos)
+        << first_line(dir_ / "log");
+    EXPECT_EQ(listing(dir_ / "mine"), std::vector<fs::path>{dir_ / "mine" / "notes.txt"});
 
     // An --out below a file: the folder cannot be made.
     std::ofstream(dir_ / "file") << "x";

@@ -48,7 +48,9 @@ nlohmann::json summary_json(const scene::Case& c, const mesh::SceneMesh& m,
                             const RunInfo& info);
 
 /// Writes summary.json, patches.csv, grid-<name>.csv, grid-<name>.png, sensors.csv and
-/// textures/<surface>.exr (texture_exr.h) into `dir` (created if needed).
+/// textures/<surface>.exr (texture_exr.h) as one set into `dir`: written whole into
+/// <dir>.partial beside it, then renamed into its place, so a failure leaves the previous set
+/// whole (docs/format.md). Refuses a `dir` that holds files but no summary.json.
 /// `info.timing.report` is filled with the time the writing took.
 void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
                    const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
