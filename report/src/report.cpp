@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -208,6 +209,19 @@ void write_all_outputs(const std::filesystem::path& dir, const scene::Case& c,
                        const std::vector<solver::ViewImage>& views);
 }  // namespace
 
+namespace {
+
+/// Whether a file or folder of an output folder is of the kinds a result set writes.
+bool is_result_file(const std::string& name) {
+    static const std::set<std::string> kNames = {"summary.json", "patches.csv", "sensors.csv",
+                                                 "report.html",  "ugr.csv",     "tasks.csv",
+                                                 "textures",     "views"};
+    return kNames.count(name) > 0 || name.rfind("grid-", 0) == 0 ||
+           (name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos);
+}
+
+}  // namespace
+
 void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
                    const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
                    const std::vector<solver::ViewImage>& views) {
@@ -216,16 +230,13 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const
     // that fails, or is killed while writing, leaves the previous set whole (and at most that
     // folder), never a mix of two runs' files (issue 30: a crash in the grid's map left new
     // CSVs beside an older report.html).
-    const fs::path target = dir.has_filename() ? dir : dir.parent_path();
+    fs::path target = dir.has_filename() ? dir : dir.parent_path();
+    if (target.empty() || target.filename() == "." || target.filename() == "..") {
+        target = fs::absolute(target.empty() ? fs::path(".") : target).lexically_normal();
+        if (!target.has_filename()) target = target.parent_path();
+    }
     const fs::path staging = target.string() + ".partial", old = target.string() + ".old";
     std::error_code ec;
-    if (fs::exists(target, ec) && fs::is_directory(target, ec) && !fs::is_empty(target, ec) &&
-        !fs::exists(target / "summary.json", ec)) {
-        throw std::runtime_error(fmt::format(
-            "the output folder {} holds files but no summary.json, so it is not a result set "
-            "this program wrote; give an empty or new folder (--out), or empty this one",
-            target.string()));
-    }
     fs::remove_all(staging, ec);
     // Errors name the files where the user will look for them.
     const auto shown = [&](const std::string& what) {
@@ -242,6 +253,17 @@ void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const
     } catch (const std::exception& e) {
         fs::remove_all(staging, ec);
         throw std::runtime_error(shown(e.what()));
+    }
+    // What the folder holds beside an earlier set stays: another command's files
+    // (`exitance reference`'s reference.csv, viewfactors.csv, fit.json) and the user's own.
+    // The earlier set's own kinds of file go with it, whether or not this set has them (a
+    // grid renamed since leaves no stale grid-<old>.csv).
+    if (fs::is_directory(target, ec)) {
+        for (const auto& e : fs::directory_iterator(target, ec)) {
+            const std::string name = e.path().filename().string();
+            if (is_result_file(name) || fs::exists(staging / name, ec)) continue;
+            fs::rename(e.path(), staging / name, ec);
+        }
     }
     fs::remove_all(old, ec);
     if (fs::exists(target, ec)) {

@@ -217,13 +217,12 @@ TEST_F(Interrupt, AFullDiskExitsOneWithThePathAndTheReasonAndLeavesNothing) {
     EXPECT_FALSE(fs::exists(dir_ / "again.partial"));
     EXPECT_FALSE(fs::exists(dir_ / "again.old"));
 
-    // A folder of someone else's files is not taken for a result set: refused, left alone.
-    fs::create_directories(dir_ / "mine");
-    std::ofstream(dir_ / "mine" / "notes.txt") << "keep";
-    EXPECT_EQ(solve(dir_ / "mine", 0), 1);
-    EXPECT_NE(first_line(dir_ / "log").find("holds files but no summary.json"), std::string::npos)
-        << first_line(dir_ / "log");
-    EXPECT_EQ(listing(dir_ / "mine"), std::vector<fs::path>{dir_ / "mine" / "notes.txt"});
+    // A file of the user's, or of another command (`exitance reference`), beside a result
+    // set stays through a rewrite; the earlier set's own files are replaced whole.
+    std::ofstream(again / "notes.txt") << "keep";
+    ASSERT_EQ(solve(again, 0), 0) << read(dir_ / "log");
+    EXPECT_EQ(read(again / "notes.txt"), "keep");
+    EXPECT_TRUE(fs::exists(again / "summary.json"));
 
     // An --out below a file: the folder cannot be made.
     std::ofstream(dir_ / "file") << "x";

@@ -50,7 +50,7 @@ nlohmann::json summary_json(const scene::Case& c, const mesh::SceneMesh& m,
 /// Writes summary.json, patches.csv, grid-<name>.csv, grid-<name>.png, sensors.csv and
 /// textures/<surface>.exr (texture_exr.h) as one set into `dir`: written whole into
 /// <dir>.partial beside it, then renamed into its place, so a failure leaves the previous set
-/// whole (docs/format.md). Refuses a `dir` that holds files but no summary.json.
+/// whole (docs/format.md). The folder's other files (another command's, the user's) stay.
 /// `info.timing.report` is filled with the time the writing took.
 void write_outputs(const std::filesystem::path& dir, const scene::Case& c, const mesh::SceneMesh& m,
                    const solver::EffectPlan& plan, const solver::Solution& s, RunInfo& info,
