@@ -213,8 +213,10 @@ struct IesHeader {
 
 /// The luminous opening of LM-63-2002 (its table of shapes): width across the 90-270 degree
 /// axis, length along the 0-180 degree axis, height along the photometric axis; negative values
-/// mark round shapes. Boxes, vertical (elliptic) cylinders and spheroids are modelled; the other
-/// shapes (horizontal cylinders, vertical discs) and points leave it absent, saying why.
+/// mark round shapes. Boxes, vertical (elliptic) cylinders and spheroids are modelled, and the
+/// legacy round opening that writes the diameter as a negative width (or length) beside a 0;
+/// the other shapes (horizontal cylinders, vertical discs) and points leave it absent, saying
+/// why (docs/photometry.md).
 void ies_luminous_area(const IesHeader& h, Photometry& p) {
     const double w = h.width * h.to_m, l = h.length * h.to_m, ht = h.height * h.to_m;
     LuminousArea a;
@@ -225,6 +227,18 @@ void ies_luminous_area(const IesHeader& h, Photometry& p) {
         a.shape = LuminousArea::Shape::box;
     } else if (w < 0.0 && l < 0.0 && ht >= 0.0) {
         a.shape = LuminousArea::Shape::cylinder;
+    } else if ((w < 0.0 && l == 0.0) || (w == 0.0 && l < 0.0)) {
+        // The legacy round opening (ERCO's and BEGA's files): one negative dimension, the
+        // diameter, the other 0. A disc, or with a height a vertical cylinder.
+        if (ht < 0.0) {
+            p.no_luminous_area = fmt::format(
+                "its luminous opening (width {}, length {}, height {} m) is not a rectangle, "
+                "box, ellipse, vertical cylinder or spheroid, the LM-63 shapes glare models",
+                format_number(w), format_number(l), format_number(ht));
+            return;
+        }
+        a.shape = LuminousArea::Shape::cylinder;
+        a.along_c0_m = a.along_c90_m = std::abs(w != 0.0 ? w : l);
     } else if (w < 0.0 && l < 0.0 && ht < 0.0) {
         a.shape = LuminousArea::Shape::ellipsoid;
     } else if (w == 0.0 && l == 0.0 && ht == 0.0) {

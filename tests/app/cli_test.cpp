@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -532,6 +534,29 @@ TEST_F(Cli, UgrTableWritesTheCsvOfTheSpec) {
     int files = 0;
     for (const auto& entry : fs::directory_iterator(dir_)) files += entry.is_regular_file();
     EXPECT_EQ(files, 2);
+}
+
+TEST_F(Cli, UgrTableReadsTheLegacyRoundOpening) {
+    // ERCO's and BEGA's files write a round opening as a negative width and a length of 0
+    // (issue 30). A flat disc shows A cos(gamma) toward every direction, as a flat square
+    // does, so the disc of the 0.6 m square's area, d = sqrt(4 x 0.36 / pi), must give the
+    // square's CIE 190 table value for value.
+    const std::string panel = std::string(EXITANCE_SOURCE_DIR) + "/tests/data/ugr_panel.ies";
+    std::string text = read(panel);
+    const std::string square = "1 -1 1.0 19 1 1 2 0.6 0.6 0.0";
+    const std::size_t at = text.find(square);
+    ASSERT_NE(at, std::string::npos);
+    const double d = std::sqrt(4.0 * 0.36 / 3.14159265358979323846);
+    text.replace(at, square.size(), fmt::format("1 -1 1.0 19 1 1 2 -{:.9f} 0 0", d));
+    const std::string disc = write("disc.ies", text);
+    const fs::path a = dir_ / "square.csv", b = dir_ / "disc.csv";
+    const Result rs = exitance("ugr-table " + panel + " --out " + a.string());
+    ASSERT_EQ(rs.code, 0) << rs.output;
+    const Result rd = exitance("ugr-table " + disc + " --out " + b.string());
+    ASSERT_EQ(rd.code, 0) << rd.output;
+    EXPECT_EQ(read(b), read(a));
+    const std::string csv = read(b);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 19 * 5);
 }
 
 TEST_F(Cli, UgrTableBadInputExitsTwoAndWritesNothing) {

@@ -516,6 +516,16 @@ TEST(LuminousArea, IesNegativeDimensionsAreRoundShapes) {
     ASSERT_TRUE(sphere.luminous_area);
     EXPECT_EQ(sphere.luminous_area->shape, LuminousArea::Shape::ellipsoid);
 
+    // The legacy round opening ERCO and BEGA write: the diameter as a negative width, the
+    // length 0 (or the other way round): a disc of that diameter.
+    for (const char* legacy : {"2 -0.262 0 0", "2 0 -0.262 0"}) {
+        const Photometry disc = ies(d, ies_with_opening(legacy));
+        ASSERT_TRUE(disc.luminous_area) << legacy << ": " << disc.no_luminous_area;
+        EXPECT_EQ(disc.luminous_area->shape, LuminousArea::Shape::cylinder) << legacy;
+        EXPECT_DOUBLE_EQ(disc.luminous_area->along_c0_m, 0.262) << legacy;
+        EXPECT_DOUBLE_EQ(disc.luminous_area->along_c90_m, 0.262) << legacy;
+        EXPECT_EQ(disc.luminous_area->height_m[0], 0.0) << legacy;
+    }
     const Photometry point = ies(d, ies_with_opening("2 0 0 0"));
     EXPECT_FALSE(point.luminous_area);
     EXPECT_EQ(point.no_luminous_area,
