@@ -37,6 +37,8 @@ bool read_summary(const fs::path& dir, report::BatchRow& row) {
     if (j.is_discarded() || !j.is_object() || j.value("case", std::string()) != row.case_name) {
         return false;
     }
+    // A solve stopped by a signal wrote what it had: not a finished case (`--resume` runs it).
+    if (j.value("status", std::string("complete")) == "interrupted") return false;
     row.backend = j.value("backend", std::string());
     if (j.contains("solve")) row.shots = j["solve"].value("shots", -1LL);
     if (j.contains("energy") && j["energy"].contains("balance_error")) {
@@ -236,7 +238,8 @@ BatchRun run_batch(
     std::size_t next = 0;
     while (next < todo.size() || !running.empty()) {
         if (interrupted()) {
-            // Stop the cases under way (each writes nothing once stopped) and start no more.
+            // Stop the cases under way (each writes what it has, marked interrupted) and start
+            // no more.
             for (const auto& [pid, child] : running) ::kill(pid, SIGTERM);
             next = todo.size();
         }

@@ -40,6 +40,7 @@ struct CommonArgs {
     std::string backend, quality;
     bool quiet = false;
     bool verbose = false;
+    bool no_partial = false;
     bool profile = false;
     int threads = 0;
 };
@@ -103,7 +104,8 @@ struct ReferenceArgs {
 };
 
 int cmd_solve(const CommonArgs& a, const std::string& out_arg, const ReferenceArgs& ra) {
-    const app::RunOptions o = run_options(a);
+    app::RunOptions o = run_options(a);
+    o.partial = !a.no_partial;
     app::Prepared p = app::prepare(a.case_path, o);
     app::throw_if_interrupted("while reading and meshing the case", "nothing was written");
     print_warnings(p, a.verbose);
@@ -114,13 +116,23 @@ int cmd_solve(const CommonArgs& a, const std::string& out_arg, const ReferenceAr
     if (ra.on) reference::check_supported(p.c);
     report::RunInfo info;
     const solver::Solution s = app::run(p, o, info);
+    const std::filesystem::path out =
+        out_arg.empty() ? std::filesystem::path("out") / p.c.name : std::filesystem::path(out_arg);
+    if (info.interrupted_signal != 0) {
+        // Stopped before it converged: what the shots so far give, as a complete set marked
+        // interrupted (no views, no reference), then the signal's exit status.
+        report::write_outputs(out, p.c, p.mesh, p.plan, s, info, {});
+        app::throw_if_interrupted(
+            "during the solve",
+            fmt::format("the results so far are in {} (summary.json \"status\": "
+                        "\"interrupted\", unshot {:.3g} % of emitted)",
+                        out.string(), 100.0 * s.unshot_fraction));
+    }
     if (ra.on) {
         info.reference = app::run_reference(p, ra.settings, o.progress);
         app::throw_if_interrupted("during the reference", "nothing was written");
         app::attach_solution(*info.reference, p, s);
     }
-    const std::filesystem::path out =
-        out_arg.empty() ? std::filesystem::path("out") / p.c.name : std::filesystem::path(out_arg);
     const std::vector<solver::ViewImage> views = app::render_views(p, s, info);
     app::throw_if_interrupted("while drawing the views", "nothing was written");
     report::write_outputs(out, p.c, p.mesh, p.plan, s, info, views);
@@ -495,6 +507,9 @@ int main(int argc, char** argv) {
     solve->add_option("case", a.case_path, "case file (TOML)")->required();
     solve->add_option("--out", out, "output folder (default out/<case name>)");
     solve->add_flag("--profile", a.profile, "print milliseconds per shot for each stage");
+    solve->add_flag("--no-partial", a.no_partial,
+                    "on SIGINT or SIGTERM write nothing (else the results so far, marked "
+                    "interrupted in summary.json)");
     add_common(solve, true);
     ReferenceArgs ra;
     solve->add_flag("--reference", ra.on,

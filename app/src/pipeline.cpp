@@ -153,7 +153,11 @@ solver::Solution run(Prepared& p, const RunOptions& options, report::RunInfo& in
     };
     solver::Solution s = solver::solve(p.c, p.mesh, p.grids, p.plan, *backend, so, progress);
     bar.reset();
-    throw_if_interrupted("during the solve", "nothing was written");
+    if (options.partial && interrupted()) {
+        info.interrupted_signal = interrupt_signal();
+    } else {
+        throw_if_interrupted("during the solve", "nothing was written");
+    }
     // The results are on the refined mesh where refinement changed it: it becomes the case's.
     if (s.refined_mesh) {
         p.mesh = std::move(*s.refined_mesh);

@@ -23,6 +23,10 @@ struct RunOptions {
     /// Progress on stderr: none, a live line (a terminal), or a line about every 10 s (a log).
     enum class Progress { none, live, lines };
     Progress progress = Progress::none;
+    /// On SIGINT or SIGTERM during the solve: false throws Interrupted at once (nothing is
+    /// written, `--no-partial`); true returns what the shots so far give, marked in
+    /// RunInfo::interrupted_signal, for the caller to write as an interrupted result set.
+    bool partial = false;
 };
 
 /// A loaded and meshed case with its effect plan.

@@ -82,6 +82,7 @@ json summary_json(const scene::Case& c, const mesh::SceneMesh& m, const solver::
     json j;
     j["case"] = c.name;
     j["version"] = info.version;
+    j["status"] = info.interrupted_signal != 0 ? "interrupted" : "complete";
     j["backend"] = info.backend;
     j["device"] = info.device;
     if (!info.backend_note.empty()) j["backend_note"] = info.backend_note;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -95,13 +96,47 @@ protected:
     const std::string office = std::string(EXITANCE_SOURCE_DIR) + "/cases/office/office.toml";
 };
 
-TEST_F(Interrupt, SigintAndSigtermStopASolveWithinASecondAndWriteNothing) {
+TEST_F(Interrupt, SigtermDuringASolveWritesWhatItHasMarkedInterrupted) {
+    // Issue 30: a long solve stopped by SIGTERM keeps its shots as a complete result set.
+    const fs::path out = dir_ / "partial";
+    const fs::path log = dir_ / "log-partial";
+    const pid_t pid = start({"solve", office, "--backend", "cpu", "--set", "solver.converge=1e-6",
+                             "--out", out.string()},
+                            log);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ASSERT_EQ(::waitpid(pid, nullptr, WNOHANG), 0) << "the solve ended before the signal";
+    const auto t0 = Clock::now();
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(finish(pid), 128 + SIGTERM) << read(log);
+    // Stops shooting at once; writing the office's set takes well under a second more.
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 2.0) << read(log);
+    EXPECT_NE(read(log).find("exitance: interrupted by SIGTERM during the solve; the results so "
+                             "far are in " +
+                             out.string()),
+              std::string::npos)
+        << read(log);
+    const nlohmann::json j = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(j.value("status", ""), "interrupted");
+    EXPECT_FALSE(j["solve"].value("converged", true));
+    const double unshot = j["solve"].value("unshot_fraction", 0.0);
+    EXPECT_GT(unshot, 1e-6);  // it stopped short of converge = 1e-6
+    EXPECT_LT(unshot, 1.0);   // but after the direct light
+    for (const char* f : {"patches.csv", "sensors.csv", "grid-workplane.csv", "report.html"}) {
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    }
+    // The grid read finite, positive light: the luminaires had shot.
+    const std::string grid = read(out / "grid-workplane.csv");
+    EXPECT_GT(std::count(grid.begin(), grid.end(), '\n'), 200);
+    EXPECT_FALSE(fs::exists(dir_ / "partial.partial"));
+}
+
+TEST_F(Interrupt, SigintAndSigtermWithNoPartialStopASolveWithinASecondAndWriteNothing) {
     for (const int sig : {SIGINT, SIGTERM}) {
         const fs::path out = dir_ / ("out-" + std::to_string(sig));
         const fs::path log = dir_ / ("log-" + std::to_string(sig));
         // The office to 1e-6 of its light: thousands of shots, far longer than the wait.
         const pid_t pid = start({"solve", office, "--backend", "cpu", "--set",
-                                 "solver.converge=1e-6", "--out", out.string()},
+                                 "solver.converge=1e-6", "--no-partial", "--out", out.string()},
                                 log);
         std::this_thread::sleep_for(std::chrono::milliseconds(1500));
         ASSERT_EQ(::waitpid(pid, nullptr, WNOHANG), 0) << "the solve ended before the signal";
@@ -151,13 +186,17 @@ TEST_F(Interrupt, BatchResumeAfterKillNineCompletesTheUnfinishedCasesAndNothingE
     ASSERT_TRUE(running(cases.string() + "/b.toml")) << read(dir_ / "batch.log");
     ::kill(batch, SIGKILL);
     EXPECT_EQ(finish(batch), 128 + SIGKILL);
-    // Its case stops too (it asked for SIGTERM at its parent's death) and writes nothing.
+    // Its case stops too (it asked for SIGTERM at its parent's death) and writes what it has,
+    // marked interrupted, which --resume does not take for a finished case.
     const auto t1 = Clock::now();
     while (running(cases.string() + "/b.toml") && Clock::now() - t1 < std::chrono::seconds(5)) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    EXPECT_LT(std::chrono::duration<double>(Clock::now() - t1).count(), 1.0);
-    EXPECT_FALSE(fs::exists(out / "b" / "summary.json"));
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - t1).count(), 1.5);
+    if (fs::exists(out / "b" / "summary.json")) {
+        EXPECT_NE(read(out / "b" / "summary.json").find("\"status\": \"interrupted\""),
+                  std::string::npos);
+    }
     EXPECT_FALSE(fs::exists(out / "c"));
     const auto a_time = fs::last_write_time(out / "a" / "summary.json");
 

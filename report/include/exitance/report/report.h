@@ -37,6 +37,9 @@ struct RunInfo {
     /// `solve --reference`: the Monte Carlo reference at the grid points and sensors, with the
     /// solve's values beside it (reference.csv, summary.json "reference", report.html).
     std::optional<ReferenceRun> reference;
+    /// The signal that stopped the solve before it converged, or 0: summary.json's "status"
+    /// is then "interrupted" (else "complete").
+    int interrupted_signal = 0;
 };
 
 /// The process's peak resident memory so far (MB): summary.json's memory_mb.
