@@ -5,10 +5,12 @@
 // read I cos(theta) / r^2, or 0 where the plate hides the lamp: a closed form, independent of
 // the solver. Spacings 0.02-0.05 m and borders 0-0.05 m are drawn at random (seeded).
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -132,6 +134,71 @@ TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
         const report::Image img = report::render_grid(g, {kLamp});
         EXPECT_GT(img.width, 600);
         EXPECT_GT(img.height, 300);
+    }
+}
+
+/// The published Cornell box (tests/data/real/cornell, public domain): y-up, open at the back,
+/// its blocks' bottoms outside their groups. Turned z-up and lit by one lamp, a floor grid at
+/// random spacings (0.02-0.05 m) and borders (0-0.05 m) solves on both backends, and every
+/// grid point reads what a sensor at the same point, facing up, reads: to 0.5 % or 0.5 lx
+/// (issue 30's bar; they are gathered alike, so they agree to rounding where the grid lies on
+/// the floor and faces up). Before, the floor group's grid read 2.85 lx where a sensor read
+/// 152, and a spacing of 0.04 m or less crashed in the grid's map.
+TEST(GridFaces, TheCornellBoxFloorGridAgreesWithSensorsOnBothBackends) {
+    bool gl = true;
+    try {
+        app::find_backend("gl")->describe();
+    } catch (const solver::BackendError&) {
+        gl = false;
+    }
+    const std::string obj =
+        std::string(EXITANCE_SOURCE_DIR) + "/tests/data/real/cornell/CornellBox-Original.obj";
+    std::mt19937 rng(1984);
+    std::uniform_real_distribution<double> spacing(0.02, 0.05), border(0.0, 0.05);
+    testing::TempDir dir;
+    for (int run = 0; run < 4; ++run) {
+        const double h = spacing(rng), b = border(rng);
+        const std::string head = fmt::format(
+            "name = \"cornell\"\n[solver]\nquality = \"draft\"\n"
+            "[[material]]\nname = \"white\"\nreflectance = 0.7\n"
+            "[[surface]]\nname = \"cornell\"\nmesh = \"{}\"\nmaterial = \"white\"\n"
+            "transform = {{ rotate_deg = [90, 0, 0] }}\n"
+            "[[luminaire]]\nname = \"lamp\"\nposition = [0, 0, 1.9]\nflux_lm = 2000\n"
+            "[[grid]]\nname = \"floor\"\nover = \"cornell/floor\"\nspacing_m = {:.4f}\n"
+            "border_m = {:.4f}\n",
+            obj, h, b);
+        const std::string backend = gl && run % 2 == 1 ? "gl" : "cpu";
+        app::RunOptions o;
+        o.overrides = {{"solver.backend", "\"" + backend + "\""}};
+        const app::Prepared laid = app::prepare(dir.write("grid.toml", head).string(), o);
+        ASSERT_EQ(laid.grids.size(), 1u);
+        const std::vector<glm::dvec3>& pts = laid.grids[0].points;
+        ASSERT_GT(pts.size(), 1000u) << "spacing " << h << ", border " << b;
+        // Sensors at six of the grid's points, spread over it.
+        std::string sensors;
+        std::vector<std::size_t> at;
+        for (int k = 0; k < 6; ++k) {
+            at.push_back((pts.size() - 1) * static_cast<std::size_t>(k) / 5);
+            const glm::dvec3& q = pts[at.back()];
+            sensors += fmt::format(
+                "[[sensor]]\nname = \"s{}\"\nposition = [{:.17g}, {:.17g}, {:.17g}]\n"
+                "normal = [0, 0, 1]\n",
+                k, q.x, q.y, q.z);
+        }
+        app::Prepared p = app::prepare(dir.write("cornell.toml", head + sensors).string(), o);
+        report::RunInfo info;
+        const solver::Solution s = app::run(p, o, info);
+        ASSERT_EQ(s.grids.size(), 1u);
+        ASSERT_EQ(s.sensor_lux.size(), 6u);
+        for (std::size_t k = 0; k < 6; ++k) {
+            const double g = s.grids[0].lux[at[k]], e = s.sensor_lux[k];
+            EXPECT_TRUE(std::isfinite(g));
+            EXPECT_GT(e, 1.0) << "s" << k << " on " << backend;  // the floor is lit
+            EXPECT_NEAR(g, e, std::max(0.005 * e, 0.5))
+                << "point " << at[k] << " on " << backend << ", spacing " << h << ", border " << b;
+        }
+        const report::Image img = report::render_grid(s.grids[0], {glm::dvec3(0, 0, 1.9)});
+        EXPECT_GT(img.width, 600);
     }
 }
 
