@@ -119,10 +119,15 @@ FileMesh read_here(const std::filesystem::path& file, const scene::SourceLoc& wh
     Walk w{s, {}, &out};
     // glTF is y-up in metres by its standard; Assimp hands COLLADA and IFC over y-up in metres
     // too (it applies COLLADA's <up_axis> and <unit>, IFC's z up and its IfcSIUnit). FBX states its
-    // up axis and its unit (in centimetres) in its global settings. 3DS and DXF are z-up, in
-    // whatever unit was drawn.
+    // up axis and its unit (in centimetres) in its global settings. 3DS and DXF files are z-up,
+    // in whatever unit was drawn, and Assimp 5.2 hands them over y-up as well: its root node
+    // turns (x, y, z) into (x, z, -y) (measured; a 3DS box 3 m tall along z arrived 3 m along
+    // y before, as issue 30's atrium did).
     if (ext == ".gltf" || ext == ".glb" || ext == ".dae" || ext == ".ifc") {
         w.frame.up_axis = 1;
+    } else if (ext == ".3ds" || ext == ".dxf") {
+        w.frame.up_axis = 1;
+        w.frame.scale = units_m;
     } else if (ext == ".fbx") {
         int axis = 1, sign = 1;
         double cm = 1.0;

@@ -155,11 +155,42 @@ TEST_F(AssimpIoTest, DxfLayersAreGroupsAndItsUnitIsTheCasesToSay) {
     }
     EXPECT_NEAR(floor, 1.0, 1e-9);
     EXPECT_NEAR(wall, 0.5, 1e-9);
+    // z up, as drawn: the floor at z = 0, the wall rising to 500 mm (Assimp hands DXF over
+    // y-up; read as z-up it stood the floor on its side).
+    for (const FileFace& f : mm.faces) {
+        for (const auto& v : f.vertices) {
+            if (f.group == "FLOOR") EXPECT_NEAR(v.z, 0.0, 1e-12);
+            EXPECT_GE(v.z, -1e-12);
+            EXPECT_LE(v.z, 0.5 + 1e-12);
+            EXPECT_GE(v.y, -1e-12);
+        }
+    }
     // Read as metres, the same file is a thousand times larger each way.
     const FileMesh m = load_mesh_file(file, kWhere);
     double big = 0.0;
     for (const FileFace& f : m.faces) big += area(f);
     EXPECT_NEAR(big, 1.5e6, 1e-3);
+}
+
+TEST_F(AssimpIoTest, ThreeDsIsReadZUpAsDrawn) {
+    // tests/data/mesh/tall_box.3ds: a closed box 1 x 1 m across and 3 m tall along z, written
+    // by Assimp 5.2's own 3DS exporter from an OBJ (issue 30: a 3DS atrium arrived with its
+    // height along y).
+    const FileMesh m =
+        load_mesh_file(fs::path(EXITANCE_SOURCE_DIR) / "tests/data/mesh/tall_box.3ds", kWhere);
+    glm::dvec3 lo(1e9), hi(-1e9);
+    double total = 0.0;
+    for (const FileFace& f : m.faces) {
+        for (const auto& v : f.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+        total += area(f);
+    }
+    EXPECT_NEAR(lo.x, 0.0, 1e-6);
+    EXPECT_NEAR(hi.x, 1.0, 1e-6);
+    EXPECT_NEAR(lo.y, 0.0, 1e-6);
+    EXPECT_NEAR(hi.y, 1.0, 1e-6);
+    EXPECT_NEAR(lo.z, 0.0, 1e-6);
+    EXPECT_NEAR(hi.z, 3.0, 1e-6);  // its height, up
+    EXPECT_NEAR(total, 2.0 * 1.0 + 4.0 * 3.0, 1e-5);
 }
 
 TEST_F(AssimpIoTest, IfcSolidsAreReadInTheirUnitWithZUp) {
