@@ -159,7 +159,9 @@ TEST_F(AssimpIoTest, DxfLayersAreGroupsAndItsUnitIsTheCasesToSay) {
     // y-up; read as z-up it stood the floor on its side).
     for (const FileFace& f : mm.faces) {
         for (const auto& v : f.vertices) {
-            if (f.group == "FLOOR") EXPECT_NEAR(v.z, 0.0, 1e-12);
+            if (f.group == "FLOOR") {
+                EXPECT_NEAR(v.z, 0.0, 1e-12);
+            }
             EXPECT_GE(v.z, -1e-12);
             EXPECT_LE(v.z, 0.5 + 1e-12);
             EXPECT_GE(v.y, -1e-12);
