@@ -57,6 +57,33 @@ std::string floor_obj() {
     return s;
 }
 
+/// Whether an EGL context can be had: gl runs where it can, cpu everywhere.
+bool gl_available() {
+    try {
+        app::find_backend("gl")->describe();
+        return true;
+    } catch (const solver::BackendError&) {
+        return false;
+    }
+}
+
+/// A grid's spacing and border (m).
+struct Draw {
+    double spacing, border;
+};
+
+/// `runs` grids drawn from `seed`: spacings 0.02-0.05 m, borders 0-0.05 m (issue 30's range).
+std::vector<Draw> draw_grids(unsigned seed, int runs) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> spacing(0.02, 0.05), border(0.0, 0.05);
+    std::vector<Draw> out;
+    for (int k = 0; k < runs; ++k) {
+        const double h = spacing(rng);
+        out.push_back({h, border(rng)});
+    }
+    return out;
+}
+
 /// Whether the segment from p to the lamp passes through the plate or the platform's top
 /// (the platform's sides are not modelled: it is a plate too).
 bool hidden(const glm::dvec3& p) {
@@ -70,18 +97,12 @@ bool hidden(const glm::dvec3& p) {
 }
 
 TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
-    bool gl = true;
-    try {
-        app::find_backend("gl")->describe();
-    } catch (const solver::BackendError&) {
-        gl = false;  // cpu alone, where no EGL context can be had
-    }
-    std::mt19937 rng(30);
-    std::uniform_real_distribution<double> spacing(0.02, 0.05), border(0.0, 0.05);
+    const bool gl = gl_available();
     testing::TempDir dir;
     dir.write("floor.obj", floor_obj());
+    const std::vector<Draw> draws = draw_grids(30, 4);
     for (int run = 0; run < 4; ++run) {
-        const double h = spacing(rng), b = border(rng);
+        const auto [h, b] = draws[static_cast<std::size_t>(run)];
         const std::string toml = fmt::format(
             "name = \"grid-faces\"\n[solver]\nquality = \"draft\"\n"
             "[[material]]\nname = \"black\"\nreflectance = 0.0\n"
@@ -145,19 +166,13 @@ TEST(GridFaces, MeshFloorsTakeTheUpFacingFacesAsOneAreaAndReadTheClosedForm) {
 /// the floor and faces up). Before, the floor group's grid read 2.85 lx where a sensor read
 /// 152, and a spacing of 0.04 m or less crashed in the grid's map.
 TEST(GridFaces, TheCornellBoxFloorGridAgreesWithSensorsOnBothBackends) {
-    bool gl = true;
-    try {
-        app::find_backend("gl")->describe();
-    } catch (const solver::BackendError&) {
-        gl = false;
-    }
+    const bool gl = gl_available();
     const std::string obj =
         std::string(EXITANCE_SOURCE_DIR) + "/tests/data/real/cornell/CornellBox-Original.obj";
-    std::mt19937 rng(1984);
-    std::uniform_real_distribution<double> spacing(0.02, 0.05), border(0.0, 0.05);
     testing::TempDir dir;
+    const std::vector<Draw> draws = draw_grids(1984, 4);
     for (int run = 0; run < 4; ++run) {
-        const double h = spacing(rng), b = border(rng);
+        const auto [h, b] = draws[static_cast<std::size_t>(run)];
         const std::string head = fmt::format(
             "name = \"cornell\"\n[solver]\nquality = \"draft\"\n"
             "[[material]]\nname = \"white\"\nreflectance = 0.7\n"
