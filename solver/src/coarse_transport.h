@@ -214,10 +214,10 @@ struct CoarseTransport::Impl {
                                   0.0};  ///< from target to its farthest patch corner
         dvec3 centroid{0.0};
         double radius = 0.0;  ///< from centroid to its farthest patch corner
-        /// Points a node's rays test (receive): group g's target
-        /// (probe[2 g]) and its corner farthest from the centroid, pulled 2 % toward the
-        /// target (probe[2 g + 1]); only where the group has patches.
-        dvec3 probe[8];
+        /// Each group's corner farthest from the cluster's centroid, pulled 2 % toward its
+        /// target: a node tests it beside the target (receive); only where the group has
+        /// patches.
+        dvec3 corner[4];
     };
 
     void build_clusters() {
@@ -333,8 +333,7 @@ struct CoarseTransport::Impl {
                     }
                 }
             }
-            c.probe[2 * g] = c.target[g];
-            c.probe[2 * g + 1] = 0.98 * corner + 0.02 * c.target[g];
+            c.corner[g] = 0.98 * corner + 0.02 * c.target[g];
         }
         c.group_first[4] = c.count;
         clusters.push_back(c);
@@ -408,19 +407,21 @@ struct CoarseTransport::Impl {
         return cos_r * cos_s / (kPi * d2 * d2);
     }
 
-    /// Irradiance at point q (normal n) from the source, each group's form factors summed
-    /// (ff(patch): the receiver's mean form factor to one patch) and counted where a ray from
-    /// q reaches the group's target. A target behind q's plane counts as seen: what lies
-    /// behind it is outside its form factors already.
+    /// Irradiance at node `node` (centre q, normal n) from the source, each group's form
+    /// factors summed (node_form_factor: the node's mean form factor to one patch) and counted
+    /// where a ray from q reaches the group's target. A target behind q's plane counts as
+    /// seen: what lies behind it is outside its form factors already.
     /// Far from a group (kFarGroup times its radius) its four points are used, seen from the
-    /// receiver's own points `rp` (weights rw, count nr: a node's four, or the point itself).
+    /// node's four quadrature points.
     ///
-    /// A near group is also tested at its corner probe (Cluster::probe): where that ray and
+    /// A near group is also tested at its corner (Cluster::corner): where that ray and
     /// the target's disagree, the group is partly hidden, and each patch counts where a ray
     /// reaches its own centroid, so a penumbra is resolved to patches, not to groups.
-    template <class FormFactor>
-    double receive(const Source& src, const dvec3& q, const dvec3& n, FormFactor&& ff,
-                   const dvec3* rp, const double* rw, int nr) const {
+    double receive(const Source& src, std::size_t node) const {
+        const dvec3& q = L->position[node];
+        const dvec3& n = node_normal(node);
+        const dvec3* rp = &L->quad_point[4 * node];
+        const double* rw = &L->quad_weight[4 * node];
         const Cluster& c = src.cluster;
         const dvec3& ns = c.normal;
         double F[4] = {0.0, 0.0, 0.0, 0.0};
@@ -432,7 +433,7 @@ struct CoarseTransport::Impl {
             if (src.far[g] &&
                 glm::dot(e, e) > kFarGroup * kFarGroup * c.group_radius[g] * c.group_radius[g]) {
                 double sum = 0.0;
-                for (int r = 0; r < nr; ++r) {
+                for (int r = 0; r < 4; ++r) {
                     double k = 0.0;
                     for (const dvec3& y : src.point[g]) k += point_kernel(rp[r], n, y, ns);
                     sum += rw[r] * k;
@@ -443,8 +444,10 @@ struct CoarseTransport::Impl {
             near[g] = true;
             for (int k = c.group_first[g]; k < c.group_first[g + 1]; ++k) {
                 if (src.dB[k] == 0.0) continue;
-                const double f = src.dB[k] * ff(m.patches[static_cast<std::size_t>(
-                                                 members[static_cast<std::size_t>(c.first + k)])]);
+                const double f =
+                    src.dB[k] *
+                    node_form_factor(node, m.patches[static_cast<std::size_t>(
+                                               members[static_cast<std::size_t>(c.first + k)])]);
                 patch_F[static_cast<std::size_t>(k)] = f;
                 F[g] += f;
             }
@@ -459,7 +462,7 @@ struct CoarseTransport::Impl {
             if (F[g] == 0.0) continue;
             const bool at_target = seen(c.target[g]);
             const int count = c.group_first[g + 1] - c.group_first[g];
-            if (!near[g] || count < 2 || seen(c.probe[2 * g + 1]) == at_target) {
+            if (!near[g] || count < 2 || seen(c.corner[g]) == at_target) {
                 sum += at_target ? F[g] : 0.0;
                 continue;
             }

@@ -186,10 +186,7 @@ ShotTally CoarseTransport::shoot_part(int shooter, double flux, double arriving)
         const auto t0 = std::chrono::steady_clock::now();
         parallel_range(todo.size(), [&](std::size_t q) {
             const auto n = static_cast<std::size_t>(todo[q]);
-            im.dH[n] = im.receive(
-                src, L.position[n], im.node_normal(n),
-                [&](const mesh::Patch& p) { return im.node_form_factor(n, p); },
-                &L.quad_point[4 * n], &L.quad_weight[4 * n], 4);
+            im.dH[n] = im.receive(src, n);
         });
         times_.form_factor += seconds_since(t0);
         evaluated_ += static_cast<long long>(todo.size());
