@@ -78,6 +78,7 @@ std::vector<GridPlane> grid_planes(const SceneMesh& m, const std::vector<RegionI
                                    const glm::dvec3& way) {
     const double tol = 1e-6 * std::max(1.0, glm::length(m.bounds_max - m.bounds_min));
     std::vector<GridPlane> planes;
+    std::vector<int> plane_of(m.regions.size(), -1);
     for (const RegionId id : regions) {
         const Region& r = m.regions[id.index()];
         if (glm::dot(r.normal, way) < kSameWay) continue;
@@ -90,38 +91,28 @@ std::vector<GridPlane> grid_planes(const SceneMesh& m, const std::vector<RegionI
             it = planes.end() - 1;
             it->offset = offset;
         }
-        GridPlane& pl = *it;
-        if (r.area_m2 > pl.largest) {
-            // The largest face's frame; what was added in another frame is re-expressed.
-            std::vector<std::array<glm::dvec3, 3>> world;
-            for (const auto& t : pl.tris) {
-                std::array<glm::dvec3, 3> w{};
-                for (int k = 0; k < 3; ++k) w[k] = pl.origin + t[k].x * pl.u + t[k].y * pl.v;
-                world.push_back(w);
-            }
-            pl.largest = r.area_m2;
-            pl.origin = r.origin, pl.u = r.u, pl.v = r.v, pl.normal = r.normal;
-            pl.tris.clear();
-            for (const auto& w : world)
-                pl.tris.push_back({pl.local(w[0]), pl.local(w[1]), pl.local(w[2])});
+        if (r.area_m2 > it->largest) {  // the frame of the plane's largest face
+            it->largest = r.area_m2;
+            it->origin = r.origin, it->u = r.u, it->v = r.v, it->normal = r.normal;
         }
-        // The extent from the region's corners in double (the float occluders put 0.6 m at
-        // 0.59999996 m, and 0.6 / 0.2 would floor to 2 cells)...
-        pl.regions.push_back(id);
-        // ... and the inside test from the occluder triangles, which cover the region
-        // exactly whatever its patching.
-        for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
-            if (m.occluders.region[t] != id.value()) continue;
-            std::array<glm::dvec2, 3> tri{};
-            for (int k = 0; k < 3; ++k) {
-                tri[static_cast<std::size_t>(k)] = pl.local(glm::dvec3(
-                    m.occluders
-                        .vertices[m.occluders.indices[3 * t + static_cast<std::size_t>(k)]]));
-            }
-            pl.tris.push_back(tri);
+        it->regions.push_back(id);
+        plane_of[id.index()] = static_cast<int>(it - planes.begin());
+    }
+    // The inside test from the occluder triangles, which cover each region exactly whatever
+    // its patching; one pass over them.
+    for (std::size_t t = 0; t < m.occluders.region.size(); ++t) {
+        const int k = plane_of[static_cast<std::size_t>(m.occluders.region[t])];
+        if (k < 0) continue;
+        GridPlane& pl = planes[static_cast<std::size_t>(k)];
+        std::array<glm::dvec2, 3> tri{};
+        for (std::size_t c = 0; c < 3; ++c) {
+            tri[c] = pl.local(glm::dvec3(m.occluders.vertices[m.occluders.indices[3 * t + c]]));
         }
+        pl.tris.push_back(tri);
     }
     for (GridPlane& pl : planes) {
+        // The extent from the regions' corners in double (the float occluders put 0.6 m at
+        // 0.59999996 m, and 0.6 / 0.2 would floor to 2 cells).
         for (const RegionId id : pl.regions) {
             for (const glm::dvec3& p : region_corners(m, id)) {
                 const glm::dvec2 q = pl.local(p);
